@@ -1,0 +1,423 @@
+"""Twin-lift linearization (twinlift.linear) and modes (twinlift.modes), docs/modes.md.
+
+Fast tier (about 20 s): the reduced model's size and basis independence, the linear model
+against the nonlinear continuous closed loop (RK4 with projection) for the three loops,
+mode names, the single-helicopter hover modes of docs/sas.md, the slow load-swing mode,
+the CLI. Slow: the compiled step against its own linearization (building the step's
+graph takes 10 s), elastic cables, the swing half-life measured on the nonlinear plant.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+from conftest import EX, ROOT
+
+DT = 0.0125
+K = 800  # 10 s
+#: output scale for "which channels a response excites": 1 ft ~ 1 deg ~ 100 lb
+OUT_SCALE = np.r_[np.ones(8), np.full(6, 180 / math.pi), np.full(4, 0.01)]
+
+
+@pytest.fixture(scope="module")
+def mission():
+    from twinlift import Mission
+    return Mission.from_yaml(EX / "paper_mission.yaml")
+
+
+@pytest.fixture(scope="module")
+def op(mission):
+    from twinlift import linear
+    return linear.operating_point(mission)
+
+
+@pytest.fixture(scope="module")
+def lins(mission, op):
+    from twinlift import linear
+    return {loop: linear.linearize(mission, loop, op=op) for loop in linear.LOOPS}
+
+
+def _relative_error(Y_lin, dY):
+    """Worst max-over-time error / peak response over the channels the response excites
+    (scaled peak at least 10 % of the largest): (error, channel index)."""
+    err = np.abs(Y_lin - dY).max(axis=1)
+    peak = np.abs(dY).max(axis=1)
+    big = np.flatnonzero(peak * OUT_SCALE >= 0.1 * np.max(peak * OUT_SCALE))
+    rel = err[big] / peak[big]
+    j = int(np.argmax(rel))
+    return float(rel[j]), int(big[j])
+
+
+# ------------------------------------------------------------------------------ size, basis
+
+def test_reduced_model_has_the_states_the_constraints_leave(lins, op):
+    from twinlift import linear, signals
+    rank = np.linalg.matrix_rank(linear.constraint_jacobian(op.x0, op.p))
+    assert rank == 8  # 4 lengths and their rates
+    for loop, lin in lins.items():
+        ni = len(lin.integral_outputs)
+        assert lin.basis.n == signals.NX - rank == 40
+        assert lin.n_states == 40 + ni and lin.A.shape == (40 + ni, 40 + ni)
+        assert lin.B.shape == (lin.n_states, 8) and lin.C.shape == (18, lin.n_states)
+        assert len(set(lin.state_names)) == lin.n_states
+        # the 48-state Jacobian maps the tangent space into itself: A T = T A_r
+        assert lin.invariance_error < 1e-9
+        # the reduction removes the spurious roots of g'' = 0: 8 fewer near-zero roots
+        z_full = np.sum(np.abs(np.linalg.eigvals(lin.A_full)) < 1e-6)
+        z_red = np.sum(np.abs(lin.eigenvalues()) < 1e-6)
+        assert z_full - z_red == 8, (loop, z_full, z_red)
+    assert lins["outer"].integral_outputs == (0, 1, 2, 3, 4, 5)  # Table 3: K_I on xbar ... dz
+    assert set(lins["bare"].basis.dependent) == {"z3", "phi3", "x3", "z4", "zd3", "p3", "xd3", "zd4"}
+
+
+def test_eigenvalues_do_not_depend_on_the_basis(mission, op, lins):
+    from twinlift import linear
+    for loop, lin in lins.items():
+        other = linear.linearize(mission, loop, op=op, basis="orthonormal")
+        assert other.basis.kind == "orthonormal" and other.n_states == lin.n_states
+        assert np.allclose(other.basis.T.T @ other.basis.T, np.eye(40), atol=1e-12)
+        a = np.sort_complex(np.round(lin.eigenvalues(), 7))
+        b = np.sort_complex(np.round(other.eigenvalues(), 7))
+        assert np.max(np.abs(a - b)) < 1e-6, loop
+        # transfer matrices agree too (same input-output model): the DC-free gain at 1 rad/s
+        s = 1j
+        G1 = lin.C @ np.linalg.solve(s * np.eye(lin.n_states) - lin.A, lin.B) + lin.D
+        G2 = other.C @ np.linalg.solve(s * np.eye(other.n_states) - other.A, other.B) + other.D
+        assert np.allclose(G1, G2, rtol=1e-6, atol=1e-9 * np.abs(G1).max())
+
+
+def test_state_space_has_named_signals(lins):
+    pytest.importorskip("control", reason="python-control (pyproject: control>=0.10) is not installed")
+    from twinlift import signals
+    lin = lins["outer"]
+    sys = lin.ss()
+    assert sys.nstates == lin.n_states and sys.ninputs == 8 and sys.noutputs == 18
+    assert list(sys.input_labels) == list(signals.CONTROLS)
+    assert list(sys.output_labels) == list(signals.OUTPUTS) + ["T1", "T2", "T3", "T4"]
+    assert list(sys.state_labels) == list(lin.state_names)
+    assert np.allclose(sys.A, lin.A) and np.allclose(sys.D, lin.D)
+
+
+def test_arrays_and_mat_file(lins, tmp_path):
+    from scipy.io import loadmat
+    from twinlift import linear
+    lin = lins["outer"]
+    assert "xi_xbar" in lin.state_names and "x1" in lin.state_names and "z4" not in lin.state_names
+    arr = lin.arrays()
+    assert arr["A"] is lin.A and arr["T"].shape == (48, 40)
+    path = tmp_path / "outer.mat"
+    lin.save_mat(path)
+    back = loadmat(path)
+    assert np.allclose(back["A"], lin.A) and np.allclose(back["D"], lin.D)
+    assert [str(np.asarray(s).ravel()[0]) for s in back["state_names"].ravel()][:3] == list(lin.state_names[:3])
+    stick = linear.linearize(None, "sas", inputs="stick", op=lin.op)
+    assert stick.input_names[0] == "delta_c_1"
+    assert np.allclose(stick.B, lins["sas"].B @ linear.mixing_matrix(lin.op))
+
+
+def test_outer_law_does_not_depend_on_the_lagged_control_at_the_trim(lins):
+    assert lins["outer"].lag_gain < 1e-9
+
+
+def test_bad_arguments_are_config_errors(mission, op):
+    from twinlift import ConfigError, linear
+    with pytest.raises(ConfigError, match="loop"):
+        linear.linearize(mission, "inner", op=op)
+    with pytest.raises(ConfigError, match="basis"):
+        linear.tangent_basis(op.x0, op.p, "inelastic", "qr")
+
+
+# ------------------------------------------------------------------------------ linear vs nonlinear
+
+#: perturbation size per loop (multiplies the pattern below). The bare airframe diverges
+#: (drift-apart, doubling in 1.8 s) and the bare and SAS loops have neutral translation
+#: and heading, which second-order forces of the undamped suspension modes drive: the
+#: sizes keep the nonlinear part of 10 s below 5 % (the error scales with the size,
+#: test_error_is_second_order).
+SIZE = {"bare": 1e-3, "sas": 1e-2, "outer": 0.3}
+
+
+def _perturbation(lin, size):
+    """A tangent-space initial perturbation: load 1 ft off along x, helicopter 1 0.5 ft to
+    the side, 0.3 deg of roll, the load moving at 0.2 ft/s (times size)."""
+    ix = {n: i for i, n in enumerate(lin.state_names)}
+    q = np.zeros(lin.n_states)
+    q[ix["x4"]], q[ix["y1"]], q[ix["phi1"]], q[ix["xd4"]] = 1.0, 0.5, math.radians(0.3), 0.2
+    return lin.full_state(q * size)
+
+
+def _pulses(size):
+    """Blade-angle pulses of 0.2 deg x size: collective of helicopter 1 (0-0.5 s), lateral
+    cyclic of helicopter 2 (1-1.5 s), longitudinal cyclic of helicopter 1 (2-2.5 s)."""
+    d = np.zeros((8, K))
+    a = math.radians(0.2) * size
+    d[0, 0:40], d[5, 80:120], d[2, 160:200] = a, a, -a
+    return d
+
+
+@pytest.mark.parametrize("loop", ["bare", "sas", "outer"])
+@pytest.mark.parametrize("case", ["initial", "pulses"])
+def test_linear_matches_nonlinear_within_5_percent(op, lins, loop, case):
+    from twinlift import linear
+    lin = lins[loop]
+    nl = linear.NonlinearLoop(op, loop, DT)
+    size = SIZE[loop] * (3 if case == "pulses" else 1)
+    dx = _perturbation(lin, size) if case == "initial" else np.zeros(48)
+    d = _pulses(size) if case == "pulses" else np.zeros((8, K))
+    X, Y = nl.run(dx, d)
+    q0 = lin.reduced_state(X[:, 0] - op.x0)
+    Yl, _ = linear.linear_response(lin, q0, d, DT)
+    rel, j = _relative_error(Yl, Y - lin.y0[:, None])
+    assert rel < 0.05, (loop, case, linear.OUTPUT_NAMES[j], rel)
+
+
+def test_error_is_second_order(op, lins):
+    """The linear model is the exact first-order model: a ten times smaller perturbation
+    leaves a ten times smaller relative error."""
+    from twinlift import linear
+    lin = lins["sas"]
+    nl = linear.NonlinearLoop(op, "sas", DT)
+    out = []
+    for size in (0.1, 0.01):
+        X, Y = nl.run(_perturbation(lin, size), np.zeros((8, K)))
+        Yl, _ = linear.linear_response(lin, lin.reduced_state(X[:, 0] - op.x0), np.zeros((8, K)), DT)
+        out.append(_relative_error(Yl, Y - lin.y0[:, None])[0])
+    assert 5 < out[0] / out[1] < 20, out
+
+
+@pytest.fixture(scope="module")
+def setup(mission):
+    return mission.prepare()
+
+
+@pytest.fixture(scope="module")
+def step_lin(setup):
+    from twinlift import linear
+    return linear.linearize_step(setup)
+
+
+def _fly_step(setup, x0, K_=K):
+    from twinlift import signals
+    s0 = np.r_[x0, setup.trim.u, np.zeros(signals.NY)]
+    from twinlift import linear
+    cmd = linear.operating_point(setup).cmd
+    cmds = np.repeat(cmd[:, None], K_, axis=1)
+    S, OUT = setup.stepper.run_steps(s0, cmds, np.zeros((signals.AIR.size, K_)), *setup.constants())
+    out = signals.STEP_OUT.split(OUT)
+    return np.vstack([out["y"], out["T"]])
+
+
+@pytest.mark.slow
+def test_compiled_step_matches_its_linearization(setup, step_lin, lins):
+    """The paper's closed loop as flown (compiled step: lagged rotor state, Heun, 80 Hz) from
+    a perturbed trim, against linearize_step's discrete model (5 %); the continuous outer
+    model keeps the positions within 5 % but not the attitudes (the one-step rotor lag
+    takes damping from the 2.8 rad/s pitch modes: docs/modes.md)."""
+    from twinlift import linear, model
+    lin = lins["outer"]
+    x0 = model.project(setup.trim.x + _perturbation(lin, 0.1), setup.P)
+    Y = _fly_step(setup, x0)
+    dY = Y - lin.y0[:, None]
+    n = step_lin.basis.n
+    s = np.zeros(step_lin.Phi.shape[0])
+    s[:n] = step_lin.basis.L @ (x0 - setup.trim.x)
+    Yd = np.empty_like(Y)
+    for k in range(K):
+        Yd[:, k] = step_lin.C @ s
+        s = step_lin.Phi @ s
+    rel, j = _relative_error(Yd, dY)
+    assert rel < 0.05, (linear.OUTPUT_NAMES[j], rel)
+    Yc, _ = linear.linear_response(lin, lin.reduced_state(x0 - setup.trim.x), np.zeros((8, K)), DT)
+    pos = slice(0, 8)
+    err = np.abs(Yc[pos, :K] - dY[pos]).max(axis=1) / np.maximum(np.abs(dY[pos]).max(axis=1), 1e-12)
+    big = np.abs(dY[pos]).max(axis=1) > 0.1 * np.abs(dY[pos]).max()
+    assert err[big].max() < 0.05
+
+
+@pytest.mark.slow
+def test_step_and_continuous_roots_agree_but_for_the_lag(step_lin, lins):
+    lam = step_lin.continuous()
+    slow = lam[np.abs(lam) < 50]       # the 8 lag roots sit near -400 1/s
+    assert len(lam) - len(slow) == 8
+    cont = lins["outer"].eigenvalues()
+    # the slow swing mode is the same in both
+    for e in (-0.0121 + 0.3791j,):
+        assert np.min(np.abs(slow - e)) < 2e-3 and np.min(np.abs(cont - e)) < 2e-3
+
+
+# ------------------------------------------------------------------------------ modes
+
+def test_mode_coordinates_span_the_configuration(lins):
+    from twinlift import modes
+    lin = lins["bare"]
+    W = modes.coordinate_matrix(lin.x0)
+    assert W.shape == (20, 24)
+    assert np.linalg.matrix_rank(W @ lin.basis.T[:24, :20]) == 20
+
+
+def test_mode_names_from_synthetic_shapes():
+    from twinlift import modes
+    keys = list(modes.COORDINATES)
+
+    def c(**kw):
+        v = np.zeros(len(keys), complex)
+        for k, val in kw.items():
+            v[keys.index(k)] = val
+        return v
+    assert modes.name_of(-0.01 + 0.4j, c(pend_across=1.0)) == "load pendulum (across the bar) oscillation"
+    assert modes.name_of(0.4, c(sep_along=1.0, psi3=0.3)) == "drift-apart divergence"
+    assert modes.name_of(-0.5, c(psi3=1.0)) == "bar yaw subsidence"
+    assert modes.name_of(-2 + 2j, c(phi1=1.0, phi2=-0.9)) == "helicopter roll (opposed) oscillation"
+    assert modes.name_of(-2 + 2j, c(phi1=1.0, phi2=0.9)) == "helicopter roll (in phase) oscillation"
+    assert modes.name_of(0.05 + 0.3j, c(trans_along=1.0, pend_along=0.6)) == \
+        "translation (along the bar) unstable oscillation with load pendulum (along the bar)"
+    assert modes.name_of(0j, c(psi1=1.0)) == "helicopter yaw (helicopter 1) (neutral)"
+
+
+def test_hover_mode_names(lins):
+    """The modes of the paper's hover that docs/modes.md discusses, found by name."""
+    from twinlift import modes
+    bare, sas, outer = (modes.modes(lins[k]) for k in ("bare", "sas", "outer"))
+    drift = modes.find(bare, "drift-apart divergence")
+    assert 0.3 < drift.eig.real < 0.5 and drift.t_double < 3
+    assert [m.name for m in bare if m.eig.real > 0][-1].startswith("drift-apart")
+    assert sum(m.eig.real > 0 for m in bare) == 3    # 5 unstable roots: 2 pairs and the drift-apart
+    unstable_sas = [m for m in sas if m.eig.real > 0]
+    assert len(unstable_sas) == 1 and unstable_sas[0].name == "bar yaw divergence"
+    assert all(m.eig.real < 1e-6 for m in outer)     # the outer loop is stable (neutral roots aside)
+    assert modes.find(outer, "neutral").multiplicity == 6
+    # the suspension's high-frequency modes, against the fixed-hook estimates of
+    # atmosphere-and-envelope.md section 4 (3.58, 5.91 rad/s across, 6.69 along)
+    for ml in (bare, sas, outer):
+        w = [m.omega_n for m in ml if m.period is not None and m.omega_n > 3 and m.zeta < 0.01]
+        for ref in (3.58, 5.91, 6.69):
+            assert min(abs(x - ref) / ref for x in w) < 0.015, (ref, w)
+
+
+def test_slow_load_swing_is_a_lightly_damped_closed_loop_mode(lins):
+    """The paper's closed loop: the load's slow swing (period about 14 s, half-life 20-70 s
+    after a 100-ft move, scripts/swing_damping.py) is a lightly damped mode."""
+    from twinlift import modes
+    ml = modes.modes(lins["outer"])
+    swing = modes.slowest_oscillation(ml, "load pendulum", max_zeta=0.1)
+    assert 12 < swing.period < 20 and 20 < swing.t_half < 100 and swing.zeta < 0.05
+    assert swing.shares["load pendulum"] > 0.1 and "load pendulum" in swing.name
+    print(f"slow swing: {swing.eig:.4f}, period {swing.period:.1f} s, half-life {swing.t_half:.1f} s, {swing.name}")
+
+
+def test_docs_modes_tables_are_current(lins):
+    """docs/modes.md quotes the tables the code gives (scripts/modes_figure.py --write-docs)."""
+    import sys
+    from twinlift import modes
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import modes_figure
+    new = modes_figure.blocks(lins, {lp: modes.modes(lin) for lp, lin in lins.items()})
+    text = modes_figure.DOC.read_text()
+
+    assert modes_figure.comparable(modes_figure.update_doc(text, new)) == modes_figure.comparable(text), "run python scripts/modes_figure.py --write-docs"
+
+
+# ------------------------------------------------------------------------------ one helicopter
+
+def _doc_tables():
+    """{(section, 'without'|'with'): [(eig, name)]} from docs/sas.md 6.1 and 6.2."""
+    text = (ROOT / "docs" / "sas.md").read_text()
+    out, sec, which = {}, None, None
+    for line in text.splitlines():
+        if line.startswith("### 6."):
+            sec = line.split()[1]
+        elif line.strip() in ("**without SAS**", "**with SAS**"):
+            which = line.strip()[2:-2].split()[0]
+        elif sec and which and re.match(r"^\| -?\d", line):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            m = re.match(r"(-?\d+\.\d+)(?: ± (\d+\.\d+)i)?", cells[0])
+            out.setdefault((sec, which), []).append((complex(float(m.group(1)), float(m.group(2) or 0)), cells[1]))
+        elif line.startswith("## 7"):
+            break
+    return out
+
+
+def test_single_helicopter_hover_modes_still_match_docs_sas():
+    from twinlift import linearize as lz, sas_gains
+    docs = _doc_tables()
+    assert set(docs) == {("6.1", "without"), ("6.1", "with"), ("6.2", "without"), ("6.2", "with")}
+    gains, _ = sas_gains.load_sas()
+    for sec, load in (("6.1", {}), ("6.2", {"force_ned": (0, 0, 12300), "point_body": (0, 0, 3.6)})):
+        lin = lz.linearize(**load)
+        for which, A in (("without", lin.A), ("with", lz.close_sas(lin, gains))):
+            got = lz.modes(A)
+            want = docs[(sec, which)]
+            assert len(got) == len(want), (sec, which)
+            for m, (e, name) in zip(got, want):
+                assert abs(m.eig.real - e.real) < 1.5e-3 and abs(abs(m.eig.imag) - e.imag) < 1.5e-3, (sec, which, m.eig, e)
+                assert m.name == name
+
+
+# ------------------------------------------------------------------------------ CLI
+
+def test_cli_json_and_errors(capsys, tmp_path):
+    from twinlift.cli import modes as cli
+    assert cli.main([str(EX / "paper_mission.yaml"), "--json", "--loops", "outer", "--mat", str(tmp_path / "m")]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["loops"]["outer"]["n_states"] == 46
+    names = [m["name"] for m in d["loops"]["outer"]["modes"]]
+    assert any("load pendulum" in n for n in names)
+    assert (tmp_path / "m_outer.mat").stat().st_size > 0
+    assert cli.main([str(EX / "paper_mission.yaml"), "--loops", "inner"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("twinlift-modes: --loops")
+    assert cli.main([str(tmp_path / "missing.yaml")]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_cli_table_and_figure(capsys, tmp_path):
+    from twinlift.cli import modes as cli
+    fig = tmp_path / "modes.png"
+    assert cli.main([str(EX / "paper_mission.yaml"), "--figure", str(fig)]) == 0
+    out = capsys.readouterr().out
+    assert "bare airframe: 40 states" in out and "drift-apart divergence" in out
+    assert fig.stat().st_size > 20_000
+
+
+# ------------------------------------------------------------------------------ slow
+
+@pytest.mark.slow
+def test_elastic_cables_keep_all_48_states():
+    from twinlift import Mission, linear, modes
+    m = Mission.from_yaml(EX / "elastic_cables.yaml")
+    op = linear.operating_point(m)
+    lin = linear.linearize(m, "sas", op=op)
+    assert lin.n_states == 48 and lin.basis.kind == "full"
+    ml = modes.modes(lin)
+    assert any("cable stretch" in x.name for x in ml)
+    # the cables' modes reach 140 rad/s: RK4 needs 1 ms to follow them (at 2.5 ms the tension
+    # outputs are 12 % off, the linear model is not)
+    nl = linear.NonlinearLoop(op, "sas", 0.001)
+    Kc = 5000  # 5 s
+    q = np.zeros(48)
+    q[lin.state_names.index("xd4")] = 0.001
+    X, Y = nl.run(q, np.zeros((8, Kc)))
+    Yl, _ = linear.linear_response(lin, q, np.zeros((8, Kc)), 0.001)
+    assert _relative_error(Yl, Y - lin.y0[:, None])[0] < 0.05
+
+
+@pytest.mark.slow
+def test_swing_half_life_on_the_nonlinear_plant_brackets_the_mode(lins):
+    """Fly the 100-ft move of scripts/swing_damping.py (paper's controller) and measure the
+    swing's half-life: it lies in the 20-100 s band of the linear mode (57 s)."""
+    from twinlift import Mission
+    from twinlift.scorecard import half_life
+    m = Mission.from_yaml(EX / "paper_mission.yaml", [
+        "mission.end_time_s=120", "output.figures=false", "mission.heading={policy: blended}",
+        "mission.segments=[{channel: height, start_s: 0, duration_s: 6, target_ft: 25}, "
+        "{channel: xbar, start_s: 6, duration_s: 40, target_ft: 100}]"])
+    s = m.run().series
+    t = s["t"].to_numpy()
+    e = (s["x4"] - (s["x1"] + s["x2"]) / 2).to_numpy()
+    h = half_life(t, e - e[-1], 46.0)
+    assert 20 < h < 100, h
