@@ -10,14 +10,14 @@ import sys
 import time
 
 
-class ProgressBar:
-    """progress(t, t_end): a bar on a terminal, a line every 10 % otherwise."""
+class StderrLine:
+    """A line (or, on a terminal, a bar redrawn in place) on stderr that turns itself off at
+    the first failed write: the base of the flight's ProgressBar and a campaign's Progress."""
 
-    def __init__(self, stream=None, label: str = "flying"):
+    def __init__(self, stream=None, label: str = ""):
         self.stream = stream
         self.label = label
         self.start = time.perf_counter()
-        self.last = -1
         self.dead = False
         try:
             s = self._stream()
@@ -27,6 +27,25 @@ class ProgressBar:
 
     def _stream(self):
         return self.stream if self.stream is not None else sys.stderr
+
+    def write(self, text: str) -> None:
+        """Write text; a closed, full or broken stderr turns this line off, nothing else."""
+        if self.dead:
+            return
+        try:
+            s = self._stream()
+            s.write(text)
+            s.flush()
+        except (AttributeError, ValueError, OSError):
+            self.dead = True  # no stderr to write to: the work goes on without a bar
+
+
+class ProgressBar(StderrLine):
+    """progress(t, t_end): a bar on a terminal, a line every 10 % otherwise."""
+
+    def __init__(self, stream=None, label: str = "flying"):
+        super().__init__(stream, label)
+        self.last = -1
 
     def __call__(self, t: float, t_end: float, extra: str = "") -> None:
         if self.dead:
@@ -38,11 +57,5 @@ class ProgressBar:
         self.last = pct
         bar = "#" * int(frac * 30)
         end = "\n" if (not self.tty or frac >= 1.0) else ""
-        text = (f"\r  {self.label} [{bar:<30s}] {pct:3d}%  t = {t:7.1f} / {t_end:.1f} s"
-                f"  ({time.perf_counter() - self.start:.1f} s){extra}{end}")
-        try:
-            s = self._stream()
-            s.write(text)
-            s.flush()
-        except (AttributeError, ValueError, OSError):
-            self.dead = True  # no stderr to write to: the run goes on without a bar
+        self.write(f"\r  {self.label} [{bar:<30s}] {pct:3d}%  t = {t:7.1f} / {t_end:.1f} s"
+                   f"  ({time.perf_counter() - self.start:.1f} s){extra}{end}")
