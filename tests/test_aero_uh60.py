@@ -451,3 +451,285 @@ def test_control_limits_from_paper_table2():
     lo, hi = uh60.control_limits(P)
     assert np.allclose(np.degrees(lo), [13, -11, -17.7, -12])
     assert np.allclose(np.degrees(hi), [29, 11, 17.7, 32])
+
+
+# ------------------------------------------------------------------- issue 17 options (docs/uh60.md 11)
+NEW_OPTIONS = {"mr_tip_loss": 0.973, "mr_kappa": 1.15, "tr_tip_loss": 0.92, "tr_kappa": 1.15,
+               "tr_coning_deg_per_lb": 0.001455, "tr_blockage": 0.9, "tail_wake_model": 1.0}
+
+
+def _former_model(vb, om, u, P_, rho, wind=None):
+    """The model as it was before the options: the component modules assembled directly."""
+    loc = uh60._local(fr.components(vb), wind)
+    u = fr.components(u, "u", 4)
+    a, lam, delta, _ = main_rotor.state(loc["mr"], om, u, P_, rho)
+    at, lam_t, delta_t, _ = tail_rotor.state(loc["tr"], om, u, P_, rho)
+    i_hs = controls.stabilator_incidence(uh60._forward_airspeed_kt(loc["fus"]), controls.collective_stick(u[0], P_),
+                                         om[1], P_)
+    z = ca.vertcat(a[0], a[1], a[2], at[1], at[2], at[0], lam, lam_t, delta, delta_t, i_hs)
+    F_mr, M_mr, _, kin = main_rotor.body_loads(loc["mr"], om, u, [a[0], a[1], a[2]], lam, delta, P_, rho)
+    F_tr, M_tr, _, kin_t = tail_rotor.body_loads(loc["tr"], om, u, [at[0], at[1], at[2]], lam_t, delta_t, P_, rho)
+    vi = (kin.muz - lam) * P_["mr_omega"] * P_["mr_radius"]
+    vi_tr = (kin_t.muz - lam_t) * P_["tr_omega"] * P_["tr_radius"]
+    parts = [(F_mr, M_mr), (F_tr, M_tr), fuselage.loads(loc["fus"], om, vi, P_, rho)[:2],
+             empennage.stabilator_loads(loc["hs"], om, vi, i_hs, kin.mux, lam, P_, rho)[:2],
+             empennage.fin_loads(loc["vf"], om, vi, vi_tr, kin.mux, lam, P_, rho)[:2]]
+    F, M = [0.0] * 3, [0.0] * 3
+    for Fp, Mp in parts:
+        F, M = fr.add(F, Fp), fr.add(M, Mp)
+    return z, ca.vertcat(*F, *M)
+
+
+def _cases(n, seed):
+    rng = np.random.default_rng(seed)
+    for k in range(n):
+        vb = rng.normal(size=3) * rng.choice([0.0, 5.0, 40.0, 150.0])
+        om = rng.normal(size=3) * 0.1
+        u = np.radians(rng.uniform([14, -5, -5, 0], [28, 5, 10, 30]))
+        wind = None if k % 2 else [list(rng.normal(size=3) * 5) for _ in range(5)]
+        yield vb, om, u, wind
+
+
+def test_issue17_options_off_by_default_and_bit_for_bit():
+    """The defaults are the former model to the last bit, with numeric and with symbolic parameters
+    (the twin-lift system's compiled functions take them as symbols)."""
+    for key, value in {"mr_tip_loss": 1.0, "mr_kappa": 1.0, "tr_tip_loss": 1.0, "tr_kappa": 1.0,
+                       "tr_coning_deg_per_lb": 0.0, "tr_blockage": 1.0, "tail_wake_model": 0.0}.items():
+        assert P[key] == value, key
+    for vb, om, u, wind in _cases(12, 21):
+        z_ref, w_ref = _former_model(vb, om, u, P, RHO, wind)
+        z = uh60.rotor_state(vb, om, u, P, RHO, wind)
+        F, M = uh60.wrench(vb, om, u, z, P, RHO, wind)
+        assert np.array_equal(np.array(ca.DM(z)), np.array(ca.DM(z_ref)))
+        assert np.array_equal(np.array(ca.DM(ca.vertcat(F, M))), np.array(ca.DM(w_ref)))
+    Ps = {k: ca.SX.sym(k) for k in P}
+    vbs, oms, us, ws = ca.SX.sym("vb", 3), ca.SX.sym("om", 3), ca.SX.sym("u", 4), ca.SX.sym("w", 15)
+    wind_s = [[ws[3 * i + j] for j in range(3)] for i in range(5)]
+    args = [vbs, oms, us, ws, ca.vertcat(*Ps.values())]
+    z = uh60.rotor_state(vbs, oms, us, Ps, Ps["rho"], wind_s)
+    new = ca.Function("new", args, [z, ca.vertcat(*uh60.wrench(vbs, oms, us, z, Ps, Ps["rho"], wind_s))])
+    old = ca.Function("old", args, list(_former_model(vbs, oms, us, Ps, Ps["rho"], wind_s)))
+    pv = list(P.values())
+    for vb, om, u, wind in _cases(12, 22):
+        w = np.zeros(15) if wind is None else np.ravel(wind)
+        for a, b in zip(new(vb, om, u, w, pv), old(vb, om, u, w, pv)):
+            assert np.array_equal(np.array(a), np.array(b))
+
+
+def _direct_loads(kin, th0, A1, B1, a, lam, delta, rd, B, n_az=64, n_r=40):
+    """Independent blade-element quadrature (numpy): lift terms on [eps, B], profile drag on [eps, 1]."""
+    eps = rd.eps
+    xg, wg = np.polynomial.legendre.leggauss(n_r)
+    out = np.zeros(6)  # T, fx, fy, Q, roll, pitch
+    for lo, hi, lift_on in ((eps, B, True), (B, 1.0, False)):
+        x, w = lo + (hi - lo) / 2 * (xg + 1), (hi - lo) / 2 * wg
+        for k in range(n_az):
+            psi = 2 * math.pi * k / n_az
+            c, s = math.cos(psi), math.sin(psi)
+            beta, bp = a[0] - a[1] * c - a[2] * s, a[1] * s - a[2] * c
+            ut = x + kin.mux * s + kin.muy * c
+            up = lam + x * (kin.pb * s + kin.qb * c) - (x - eps) * bp - beta * (kin.mux * c - kin.muy * s)
+            th = th0 + rd.twist * x - A1 * c - B1 * s - rd.k1 * beta
+            lift = (th * ut * ut + up * ut) * lift_on
+            f_t = (th * ut * up + up * up) * lift_on - delta / rd.lift_slope * ut * ut
+            out += np.array([np.sum(w * lift), np.sum(w * (f_t * s + lift * beta * c)),
+                             np.sum(w * (f_t * c - lift * beta * s)), -np.sum(w * x * f_t),
+                             np.sum(w * lift) * s, np.sum(w * lift) * c]) / n_az
+    kt, e = rd.k_t(RHO), eps * rd.radius
+    return np.array([kt * out[0], kt * out[1], kt * out[2], kt * rd.radius * out[3],
+                     -kt * e * out[4] + rd.k_hub * a[2], -kt * e * out[5] + rd.k_hub * a[1]])
+
+
+@pytest.mark.parametrize("B", [1.0, 0.97, 0.9])
+def test_tip_loss_loads_match_direct_integration(B):
+    """uh60's tip loss (equivalent rotor of radius B R plus the outboard profile drag) against a direct
+    quadrature with the lift cut at B R and the profile drag to the tip, main and tail rotor."""
+    rng = np.random.default_rng(7)
+    for rd, tw in ((main_rotor.data(P, RHO), P["mr_twist_deg"]), (tail_rotor.data(P, RHO), P["tr_twist_deg"])):
+        for _ in range(4):
+            kin = rotor.Kinematics(*rng.uniform(-0.3, 0.3, 2), rng.uniform(-0.05, 0.05), *rng.uniform(-0.03, 0.03, 2))
+            th0, A1, B1 = rng.uniform(0.1, 0.4), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)
+            a, lam, delta = rng.uniform(-0.06, 0.06, 3), rng.uniform(-0.08, 0.0), 0.011
+            ld = uh60._rotor_loads(kin, th0, A1, B1, a, lam, delta, rd, RHO, B, tw)
+            ref = _direct_loads(kin, th0, A1, B1, a, lam, delta, rd, B)
+            got = np.array([float(v) for v in ld])
+            assert np.allclose(got, ref, rtol=1e-9, atol=1e-6)
+
+
+def test_tip_loss_flapping_solves_the_tip_lossed_flap_equation():
+    """The state's flapping satisfies the harmonic balance of the flap equation with the aerodynamic
+    moment integrated from the hinge to B R (direct quadrature), and Glauert's law with its thrust."""
+    B = 0.95
+    Pb = uh60.load_params({"mr_tip_loss": B})
+    vb, om, u = [60.0, 8.0, 4.0], [0.05, -0.04, 0.02], np.radians([21.0, -1.5, 3.0, 18.0])
+    zd, z = _state(vb, om, u, Pb)
+    kin, rd = main_rotor.kinematics(vb, om, Pb), main_rotor.data(Pb, RHO)
+    a, lam, eps = [zd["a0"], zd["a1"], zd["b1"]], zd["lambda"], rd.eps
+    xg, wg = np.polynomial.legendre.leggauss(40)
+    x, w = eps + (B - eps) / 2 * (xg + 1), (B - eps) / 2 * wg
+    psi = np.linspace(0, 2 * math.pi, 64, endpoint=False)
+    res = []
+    for p in psi:
+        c, s = math.cos(p), math.sin(p)
+        beta, bp, bpp = a[0] - a[1] * c - a[2] * s, a[1] * s - a[2] * c, a[1] * c + a[2] * s
+        ut = x + float(kin.mux) * s + float(kin.muy) * c
+        up = (lam + x * (float(kin.pb) * s + float(kin.qb) * c) - (x - eps) * bp
+              - beta * (float(kin.mux) * c - float(kin.muy) * s))
+        th = u[0] + rd.twist * x - u[1] * c - u[2] * s
+        res.append(bpp + rd.p2 * beta - rd.lock / 2 * np.sum(w * (x - eps) * (th * ut * ut + up * ut))
+                   - 2 * rd.hs * (float(kin.pb) * c - float(kin.qb) * s) + rd.w_g)
+    res = np.array(res)
+    assert max(abs(res.mean()), abs(np.mean(res * np.cos(psi))), abs(np.mean(res * np.sin(psi)))) < 1e-13
+    d = uh60.diagnostics(vb, om, u, z, Pb, RHO)
+    mu2 = float(kin.mux) ** 2 + float(kin.muy) ** 2
+    assert float(d["lambda_i"]) == pytest.approx(float(d["CT"]) / (2 * math.sqrt(mu2 + lam**2)), rel=1e-10)
+
+
+def test_tip_loss_costs_thrust_at_fixed_pitch():
+    u = np.radians([22.35, -1.13, 1.69, 22.86])
+    T = {}
+    for B in (1.0, 0.973):
+        Pb = uh60.load_params({"mr_tip_loss": B})
+        _, z = _state([0, 0, 0], [0, 0, 0], u, Pb)
+        T[B] = float(uh60.diagnostics([0, 0, 0], [0, 0, 0], u, z, Pb, RHO)["thrust_lb"])
+    # -18 deg of twist: the outer 2.7 % of the span carries little lift (research note: ~2.7 % at fixed inflow;
+    # the inflow falls with the thrust, so the loss at fixed pitch is smaller)
+    assert 0.96 < T[0.973] / T[1.0] < 0.99
+
+
+@pytest.mark.parametrize("v", [0.0, 60.0, 150.0])
+def test_kappa_scales_the_induced_velocity(v):
+    u = np.radians([22.0, -1.0, 2.0, 22.0])
+    for k in (1.0, 1.15, 1.3):
+        Pk = uh60.load_params({"mr_kappa": k, "tr_kappa": k})
+        _, z = _state([v, 0, 0], [0, 0, 0], u, Pk)
+        d = uh60.diagnostics([v, 0, 0], [0, 0, 0], u, z, Pk, RHO)
+        for ct, lam_i, muz, mu in ((d["CT"], d["lambda_i"], d["mu_z"], d["mu"]),):
+            lam_ideal = float(lam_i) / k  # Glauert's law holds for lambda_i / kappa
+            assert lam_ideal == pytest.approx(float(ct) / (2 * math.sqrt(float(mu) ** 2 + (float(muz) - lam_ideal) ** 2)),
+                                              rel=1e-10)
+        if v == 0.0:
+            area = math.pi * Pk["mr_radius"] ** 2
+            assert float(d["vi_fps"]) == pytest.approx(k * math.sqrt(float(d["thrust_lb"]) / (2 * RHO * area)), rel=1e-10)
+            area_t = math.pi * Pk["tr_radius"] ** 2
+            assert float(d["vi_tr_fps"]) == pytest.approx(k * math.sqrt(float(d["thrust_tr_lb"]) / (2 * RHO * area_t)),
+                                                          rel=1e-9)
+
+
+def test_kappa_in_the_power_only_adds_kappa_minus_one_times_T_vi():
+    u = np.radians([22.0, -1.0, 2.0, 22.0])
+    _, z0 = _state([0, 0, 0], [0, 0, 0], u)
+    d0 = uh60.diagnostics([0, 0, 0], [0, 0, 0], u, z0, P, RHO)
+    Pk = uh60.load_params({"mr_kappa": 1.15, "kappa_in_inflow": 0.0})
+    _, zk = _state([0, 0, 0], [0, 0, 0], u, Pk)
+    assert np.array_equal(zk, z0)  # inflow, flapping and thrust unchanged
+    dk = uh60.diagnostics([0, 0, 0], [0, 0, 0], u, zk, Pk, RHO)
+    dp = 0.15 * float(d0["thrust_lb"]) * float(d0["vi_fps"]) / fr.HP
+    assert float(dk["power_hp_mr"]) - float(d0["power_hp_mr"]) == pytest.approx(dp, rel=1e-10)
+    # the extra torque reacts on the airframe (nose right)
+    assert float(dk["mr_N_ftlb"]) - float(d0["mr_N_ftlb"]) > 0
+
+
+def test_hover_figure_of_merit():
+    """Hover power against momentum theory: ideal induced power T sqrt(T/(2 rho A)) over the shaft power;
+    0.74 for the ideal uniform-inflow rotor, lower by about (kappa - 1) P_i / P with kappa."""
+    from twinlift.trim_single import trim_single
+    area = math.pi * P["mr_radius"] ** 2
+    fm = {}
+    for k in (1.0, 1.15):
+        r = trim_single(0.0, uh60.load_params({"mr_kappa": k}))
+        fm[k] = r.thrust_lb * math.sqrt(r.thrust_lb / (2 * RHO * area)) / fr.HP / r.power_hp_mr
+    assert fm[1.0] == pytest.approx(0.741, abs=0.005)
+    assert fm[1.15] == pytest.approx(0.667, abs=0.01)
+
+
+def _wake(mux, lam, a1_deg, P_=P):
+    return uh60._tail_wake(rotor.Kinematics(mux, 0.0, 0.0, 0.0, 0.0), lam, a1_deg * DEG, P_)
+
+
+def test_tail_wake_tables_interpolate_genhel():
+    """GenHel's k_zt, k_xt (uh60-model.md 5.6) at the grid, between it and clipped outside it."""
+    lam = -0.04
+    lmin = P["wake_lambda_min"]
+    for chi, a1, kzt, kxt in ((40.0, 0.0, 1.98, 0.36), (40.0, 6.0, 2.06, 0.04), (40.0, -6.0, 1.86, 0.54),
+                              (45.0, 0.0, (1.98 + 2.04) / 2, (0.36 + 0.60) / 2), (40.0, 3.0, (1.98 + 2.06) / 2, 0.2)):
+        mux = math.tan((chi - a1) * DEG) * math.sqrt(lam**2 + lmin**2)
+        w = _wake(mux, lam, a1)
+        assert float(w["chi_deg"]) == pytest.approx(chi, abs=1e-9)
+        assert float(w["kzt"]) == pytest.approx(kzt, abs=1e-9)
+        assert float(w["kxt"]) == pytest.approx(kxt, abs=1e-9)
+    assert float(_wake(0.0, -0.054, 0.0)["kzt"]) == pytest.approx(0.40)  # hover
+    assert float(_wake(0.0, -0.054, -8.0)["kzt"]) == pytest.approx(-0.13)  # chi and a1 clipped
+    assert float(_wake(-0.1, -0.03, 0.0)["kzt"]) == pytest.approx(0.40)  # rearward flight: chi clipped at 0
+
+
+def test_tail_wake_model_sets_the_air_velocity_at_stabilator_and_fin():
+    """tail_wake_model = 1: both surfaces feel (-k_xt v_i, 0, k_zt v_i) instead of the column's downwash."""
+    Pw = uh60.load_params({"tail_wake_model": 1.0})
+    vb, om, u = [50.0, 3.0, 2.0], [0.02, 0.03, -0.01], np.radians([20.0, -1.0, 3.0, 18.0])
+    _, z = _state(vb, om, u, Pw)
+    d = uh60.diagnostics(vb, om, u, z, Pw, RHO)
+    vi, kzt, kxt = float(d["vi_fps"]), float(d["k_zt"]), float(d["k_xt"])
+    assert 1.8 < kzt < 2.2 and kxt > 0
+    zd = dict(zip(uh60.Z_NAMES, np.array(ca.DM(z)).ravel()))
+    kin = main_rotor.kinematics(vb, om, Pw)
+    # reference: the column-free surfaces (k = 0) with the air velocity applied to the c.g. velocity
+    P0 = dict(Pw, hs_k_mr=0.0, vf_k_mr=0.0)
+    shifted = fr.sub(vb, [-kxt * vi, 0.0, kzt * vi])
+    F_hs, _, _ = empennage.stabilator_loads(shifted, om, vi, zd["i_HS"], kin.mux, zd["lambda"], P0, RHO)
+    vi_tr = float(d["vi_tr_fps"])
+    F_vf, _, _ = empennage.fin_loads(shifted, om, vi, vi_tr, kin.mux, zd["lambda"], P0, RHO)
+    for axis, k in enumerate("XYZ"):
+        assert float(d[f"hs_{k}_lb"]) == pytest.approx(float(F_hs[axis]), rel=1e-9, abs=1e-9)
+        assert float(d[f"vf_{k}_lb"]) == pytest.approx(float(F_vf[axis]), rel=1e-9, abs=1e-9)
+
+
+def test_tail_rotor_coning_grows_with_thrust():
+    """tr_coning_deg_per_lb (option P): a0TR = precone + k T_TR exactly, and through delta-3 the
+    thrust at a given collective falls."""
+    u = [22 * DEG, 0, 0, 24 * DEG]
+    k = 0.001455
+    for pre in (0.0, 0.5):
+        Pc = uh60.load_params({"tr_coning_deg_per_lb": k, "tr_precone_deg": pre})
+        zc, z = _state([30.0, 0, 0], [0.01, 0, 0.02], u, Pc)
+        d = uh60.diagnostics([30.0, 0, 0], [0.01, 0, 0.02], u, z, Pc, RHO)
+        assert zc["a0TR"] / DEG == pytest.approx(pre + k * float(d["thrust_tr_lb"]), rel=1e-12)
+    _, z0 = _state([30.0, 0, 0], [0.01, 0, 0.02], u)
+    t0 = float(uh60.diagnostics([30.0, 0, 0], [0.01, 0, 0.02], u, z0, P, RHO)["thrust_tr_lb"])
+    assert float(d["thrust_tr_lb"]) < t0
+    # option C ignores it (quasi-steady coning)
+    PC = uh60.load_params({"tr_coning_option": 1.0})
+    PCk = uh60.load_params({"tr_coning_option": 1.0, "tr_coning_deg_per_lb": k})
+    assert np.allclose(_state([30.0, 0, 0], [0, 0, 0], u, PC)[1], _state([30.0, 0, 0], [0, 0, 0], u, PCk)[1],
+                       rtol=1e-13, atol=1e-15)
+
+
+@pytest.mark.parametrize("v_kt,factor", [(0.0, 0.9), (15.0, 0.925), (30.0, 1.0), (80.0, 1.0)])
+def test_fin_blockage_of_the_tail_rotor_thrust(v_kt, factor):
+    Pb = uh60.load_params({"tr_blockage": 0.9})
+    vb, u = [v_kt * fr.KT, 0.0, 0.0], [22 * DEG, 0, 0, 24 * DEG]
+    _, z = _state(vb, [0, 0, 0], u, Pb)
+    d = uh60.diagnostics(vb, [0, 0, 0], u, z, Pb, RHO)
+    _, z0 = _state(vb, [0, 0, 0], u)
+    d0 = uh60.diagnostics(vb, [0, 0, 0], u, z0, P, RHO)
+    assert float(d["tr_blockage"]) == pytest.approx(factor, rel=1e-12)
+    assert float(d["thrust_tr_lb"]) == pytest.approx(float(d0["thrust_tr_lb"]), rel=1e-14)  # rotor unchanged
+    assert float(d["thrust_tr_net_lb"]) == pytest.approx(factor * float(d["thrust_tr_lb"]), rel=1e-12)
+    assert float(d["power_hp_tr"]) == pytest.approx(float(d0["power_hp_tr"]), rel=1e-14)
+    if factor < 1:
+        assert float(d["tr_Y_lb"]) < float(d0["tr_Y_lb"])
+
+
+def test_options_with_symbolic_parameters_and_in_a_trim():
+    from twinlift.trim_single import trim_single
+    Po = uh60.load_params(NEW_OPTIONS)
+    vb, om, u = [40.0, 3.0, 2.0], [0.1, -0.05, 0.02], [20 * DEG, -1 * DEG, 2 * DEG, 15 * DEG]
+    z = uh60.rotor_state(vb, om, u, Po, RHO)
+    ref = np.array(ca.DM(ca.vertcat(z, *uh60.wrench(vb, om, u, z, Po, RHO)))).ravel()
+    Ps = {k: ca.SX.sym(k) for k in Po}
+    zs = uh60.rotor_state(vb, om, u, Ps, Ps["rho"])
+    f = ca.Function("f", [ca.vertcat(*Ps.values())], [ca.vertcat(zs, *uh60.wrench(vb, om, u, zs, Ps, Ps["rho"]))])
+    assert np.allclose(np.array(f(list(Po.values()))).ravel(), ref, rtol=1e-10, atol=1e-8)
+    for v in (0.0, 25.0, 100.0):
+        r = trim_single(v, Po)
+        assert r.residual_max < 1e-8

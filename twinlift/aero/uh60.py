@@ -17,17 +17,26 @@ The lagged rotor state ``z`` (paper Eq. 41) holds everything computed from the l
 Eq. 38); ``wrench(vb, om, u, rotor_state(vb, om, u, P, rho), P, rho)`` is the ordinary
 quasi-steady model. All functions accept floats, numpy arrays and CasADi SX/MX (also for the
 values of ``P``) and return CasADi expressions.
+
+Options of issue 17 (``docs/uh60.md`` section 11; all off by default, and then the model is the
+one above to the last bit, also with symbolic parameters): tip loss and induced-power factor
+on both rotors (``mr_tip_loss``, ``tr_tip_loss``, ``mr_kappa``, ``tr_kappa``, ``kappa_in_inflow``),
+GenHel's wake-skew interference factors at the stabilator and fin (``tail_wake_model``), and the
+tail rotor's thrust-proportional coning and fin blockage (``tr_coning_deg_per_lb``,
+``tr_blockage``, ``tr_blockage_kt``). They are assembled here from the component modules'
+public functions (:func:`_lift_rotor` explains how the tip loss reuses :mod:`.rotor`).
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import casadi as ca
 
 from twinlift import tables
 
-from . import controls, empennage, fuselage, main_rotor, tail_rotor
+from . import controls, empennage, fuselage, main_rotor, rotor, tail_rotor
 from . import frames as fr
 from .controls import blade_to_stick, control_limits, mixing, pba_steady, stick_to_blade
 
@@ -101,6 +110,234 @@ def _local(vb, wind):
     return {k: fr.sub(vb, fr.components(w, f"wind[{k}]")) for k, w in zip(AIR_POINTS, wind)}
 
 
+# ------------------------------------------------------------------------ options of issue 17
+#
+# Every option is written so that its default value reproduces the former arithmetic exactly:
+# factors that are 1 multiply, terms that are 0 add, and model switches select the former
+# expression with ``if_else``. x * 1.0 == x and x + 0.0 == x in IEEE arithmetic, so the defaults
+# give the same bits as before also when the parameters are CasADi symbols (the twin-lift
+# system's compiled functions take them as inputs). Where a parameter is a plain number at its
+# default, the extra terms are not built at all.
+
+def _is_number(x, value):
+    """True if ``x`` is a plain number equal to ``value`` (not a CasADi expression)."""
+    return isinstance(x, (int, float)) and float(x) == value
+
+
+def _lift_rotor(kin, rd, B, twist_deg):
+    """Kinematics and data of the *equivalent rotor* whose hinge-to-tip lift integrals are the
+    tip-lossed ones of ``rd``: radius ``B R``, hinge offset ratio ``eps/B``, twist ``B theta_t``
+    (per unit ``x' = r/(B R)``), Lock number ``B^4 gamma``, in-plane and normal advance ratios
+    divided by ``B``, hub rates per ``Omega`` unchanged.
+
+    Proof: with ``x = B x'`` the section velocities scale as ``u_T = B u_T'``, ``u_P = B u_P'``
+    (``u_P'`` built from ``lambda/B``, ``mu/B``), so the lift per unit span ``1/2 rho a c
+    (Omega R)^2 l = 1/2 rho a c (Omega B R)^2 l'`` is the same, and ``(gamma/2) int_eps^B (x - eps)
+    l dx = (B^4 gamma/2) int_{eps/B}^1 (x' - eps') l' dx'``. The thrust, in-plane forces, torque and
+    hub moments of :func:`rotor.loads` are dimensional and come out directly; only the profile
+    drag, which also acts outboard of ``B R``, needs :func:`_outboard_profile`. For ``B = 1`` every
+    scaling is an exact no-op. The twist is rebuilt from ``twist_deg`` (the rotor's ``*_twist_deg``)
+    as ``(twist_deg B) DEG`` rather than ``rd.twist B``: CasADi folds the constant of ``DEG
+    twist_deg`` into the quadrature node when that node is a plain number (tail rotor, hinge offset
+    0), and a symbolic ``B`` between them would change the rounding.
+    """
+    kin_e = rotor.Kinematics(mux=kin.mux / B, muy=kin.muy / B, muz=kin.muz / B, pb=kin.pb, qb=kin.qb)
+    eps = rd.eps if _is_number(rd.eps, 0.0) else rd.eps / B  # keep a plain zero plain (same graph)
+    rd_e = rd._replace(radius=rd.radius * B, eps=eps, twist=(twist_deg * B) * fr.DEG, lock=rd.lock * B**4)
+    return kin_e, rd_e
+
+
+def _outboard_profile(kin, delta, rd, B, rho):
+    """Profile-drag in-plane force (x_H, y_H) and torque of the span outboard of ``B R`` (the
+    tip-loss region carries drag but no lift): the terms ``f_t = -(delta/a) u_T^2`` of
+    :func:`rotor.loads` integrated over ``[B, 1]`` and averaged over azimuth in closed form,
+
+        F_x = -K_T (delta/a) mu_x (1 - B^2)/2,   F_y = -K_T (delta/a) mu_y (1 - B^2)/2,
+        Q = K_T R (delta/a) [(1 - B^4)/4 + (mu_x^2 + mu_y^2)(1 - B^2)/4]."""
+    kd = rd.k_t(rho) * delta / rd.lift_slope
+    b2 = 1.0 - B * B
+    fx = -kd * kin.mux * b2 / 2
+    fy = -kd * kin.muy * b2 / 2
+    q = kd * rd.radius * ((1.0 - B**4) / 4 + (kin.mux * kin.mux + kin.muy * kin.muy) * b2 / 4)
+    return fx, fy, q
+
+
+def _ct_affine(fs, a_c, a_l, rd_e, B):
+    """Thrust coefficient of the real disk, ``C_T = ct0 + ct1 lambda``, from the equivalent rotor's
+    flapping system (whose ``C_T`` is referred to ``B R`` and affine in ``lambda/B``)."""
+    c0, c1 = rotor.thrust_coefficient_affine(fs, a_c, a_l, rd_e)
+    return B**4 * c0, B**3 * c1
+
+
+def _solve_inflow_kappa(ct0, ct1, kin, P, prefix):
+    """Inflow ratio with the induced velocity ``kappa`` times Glauert's for the same thrust.
+
+    ``kappa_in_inflow = 1``: ``lambda = mu_z - kappa lambda_i'`` where ``lambda_i'`` solves Glauert's
+    law ``lambda_i' = C_T/(2 sqrt(mu^2 + (mu_z - lambda_i')^2))`` with the thrust
+    ``C_T = ct0 + ct1 lambda`` of the actual inflow (so ``v_i = kappa sqrt(T/(2 rho A))`` in hover and
+    ``kappa C_T/(2 mu)`` at speed, and the induced power is ``kappa`` times the ideal). Solved by
+    :func:`rotor.solve_inflow` for the ideal inflow ``lambda' = mu_z - lambda_i'``, on which
+    ``C_T = ct0 + ct1 (1 - kappa) mu_z + kappa ct1 lambda'``. ``kappa = 1`` (or kappa_in_inflow
+    = 0): Glauert's law itself."""
+    k = 1.0 + P["kappa_in_inflow"] * (P[prefix + "_kappa"] - 1.0)
+    if _is_number(k, 1.0):
+        return rotor.solve_inflow(ct0, ct1, kin, P["eps_inflow"])
+    lam_ideal = rotor.solve_inflow(ct0 + ct1 * (1.0 - k) * kin.muz, k * ct1, kin, P["eps_inflow"])
+    return lam_ideal + (k - 1.0) * (lam_ideal - kin.muz)
+
+
+def _kappa_torque(P, prefix, ld, lam_i, radius):
+    """Torque added by kappa when it is not in the inflow law: ``(kappa - 1) T v_i / Omega``
+    (``v_i/Omega = lambda_i R``), or None when it is a plain-number zero."""
+    k = (P[prefix + "_kappa"] - 1.0) * (1.0 - P["kappa_in_inflow"])
+    if _is_number(k, 0.0):
+        return None
+    return k * ld.thrust * lam_i * radius
+
+
+def _main_rotor_state(vb, om, u, P, rho):
+    """:func:`main_rotor.state` with tip loss and kappa: ``(a, lambda, delta, C_T)``."""
+    kin = main_rotor.kinematics(vb, om, P)
+    rd = main_rotor.data(P, rho)
+    B = P["mr_tip_loss"]
+    kin_e, rd_e = _lift_rotor(kin, rd, B, P["mr_twist_deg"])
+    fs = rotor.flapping_system(kin_e, u[0], u[1], u[2], rd_e)
+    a_c, a_l = rotor.flapping_affine(fs)
+    ct0, ct1 = _ct_affine(fs, a_c, a_l, rd_e, B)
+    lam = _solve_inflow_kappa(ct0, ct1, kin, P, "mr")
+    a = a_c + a_l * (lam / B)
+    ct = ct0 + ct1 * lam
+    return a, lam, rotor.profile_drag(ct, rd), ct
+
+
+def _tail_rotor_state(vb, om, u, P, rho):
+    """:func:`tail_rotor.state` with tip loss, kappa and the thrust-proportional coning of option P
+    (``a0 = precone + k T``, solved exactly: the flapping and thrust are affine in ``a0``)."""
+    kin = tail_rotor.kinematics(vb, om, P)
+    rd = tail_rotor.data(P, rho)
+    B = P["tr_tip_loss"]
+    kin_e, rd_e = _lift_rotor(kin, rd, B, P["tr_twist_deg"])
+    fs = rotor.flapping_system(kin_e, u[3], 0.0, 0.0, rd_e)
+    fixed = 1.0 - P["tr_coning_option"]
+    a_c, a_l = rotor.flapping_affine(fs, fixed, P["tr_precone_deg"] * fr.DEG)
+    ct0, ct1 = _ct_affine(fs, a_c, a_l, rd_e, B)
+    kc = fixed * P["tr_coning_deg_per_lb"]
+    g = d0 = d1 = None
+    if not _is_number(kc, 0.0):
+        # coning a0 = a0p + kc T: with fixed coning, a = a(a0p) + g (a0 - a0p) and C_T = ... + h (a0 - a0p)
+        K = fs.K
+        g = ca.vertcat(1.0, -ca.solve(K[1:, 1:], K[1:, 0]))
+        h = B**4 * (rd_e.lift_slope * rd_e.sigma / 2) * sum(fs.ta[j] * g[j] for j in range(3))
+        k_rad = kc * fr.DEG * rho * math.pi * rd.radius**2 * (rd.omega * rd.radius) ** 2  # rad per unit C_T
+        den = 1.0 - k_rad * h
+        d0, d1 = k_rad * ct0 / den, k_rad * ct1 / den  # a0 - a0p = d0 + d1 lambda
+        a_c = a_c + g * d0
+        ct0, ct1 = ct0 + h * d0, ct1 + h * d1
+    lam = _solve_inflow_kappa(ct0, ct1, kin, P, "tr")
+    a = a_c + a_l * (lam / B)
+    if g is not None:
+        a = a + g * (d1 * lam)
+    ct = ct0 + ct1 * lam
+    return a, lam, rotor.profile_drag(ct, rd), ct
+
+
+def _rotor_loads(kin, theta0, A1, B1, a, lam, delta, rd, rho, B, twist_deg):
+    """:func:`rotor.loads` with tip loss ``B``: lift on ``[eps, B]``, profile drag to the tip."""
+    kin_e, rd_e = _lift_rotor(kin, rd, B, twist_deg)
+    ld = rotor.loads(kin_e, theta0, A1, B1, a, lam / B, delta, rd_e, rho)
+    if _is_number(B, 1.0):
+        return ld
+    fx, fy, q = _outboard_profile(kin, delta, rd, B, rho)
+    return ld._replace(fx=ld.fx + fx, fy=ld.fy + fy, torque=ld.torque + q)
+
+
+def _main_rotor_body_loads(vb, om, u, a, lam, delta, P, rho):
+    """:func:`main_rotor.body_loads` with tip loss and kappa: ``(F, M, loads, kin)``."""
+    kin = main_rotor.kinematics(vb, om, P)
+    rd = main_rotor.data(P, rho)
+    ld = _rotor_loads(kin, u[0], u[1], u[2], a, lam, delta, rd, rho, P["mr_tip_loss"], P["mr_twist_deg"])
+    dq = _kappa_torque(P, "mr", ld, kin.muz - lam, rd.radius)
+    if dq is not None:
+        ld = ld._replace(torque=ld.torque + dq)
+    xh, yh, zh = main_rotor.axes(P)
+    F = fr.combine((xh, yh, zh), (ld.fx, ld.fy, -ld.thrust))
+    M = fr.add(fr.combine((xh, yh, zh), (ld.roll, ld.pitch, ld.torque)), fr.cross(fr.arm(P, "mr_hub"), F))
+    return F, M, ld, kin
+
+
+def _fin_blockage(vb, P):
+    """GenHel's fin blockage factor ``b + (1 - b) (V/V_b)^2`` below ``V_b``, 1 above, with GenHel's
+    ``V = sqrt(u^2 + w^2)`` of the c.g. velocity ``vb`` (here relative to the air at the tail rotor)."""
+    b = P["tr_blockage"]
+    if _is_number(b, 1.0):
+        return 1.0
+    vb_fps = P["tr_blockage_kt"] * fr.KT
+    ratio2 = (vb[0] * vb[0] + vb[2] * vb[2]) / (vb_fps * vb_fps)
+    return 1.0 - (1.0 - b) * ca.fmax(1.0 - ratio2, 0.0)
+
+
+def _tail_rotor_body_loads(vb, om, u, a, lam, delta, P, rho):
+    """:func:`tail_rotor.body_loads` with tip loss, kappa and fin blockage (the thrust acting on
+    the airframe is ``k_bl T``; the rotor's own loads are unchanged): ``(F, M, loads, kin, k_bl)``."""
+    kin = tail_rotor.kinematics(vb, om, P)
+    rd = tail_rotor.data(P, rho)
+    ld = _rotor_loads(kin, u[3], 0.0, 0.0, a, lam, delta, rd, rho, P["tr_tip_loss"], P["tr_twist_deg"])
+    dq = _kappa_torque(P, "tr", ld, kin.muz - lam, rd.radius)
+    if dq is not None:
+        ld = ld._replace(torque=ld.torque + dq)
+    k_bl = _fin_blockage(vb, P)
+    thrust = ld.thrust if _is_number(k_bl, 1.0) else k_bl * ld.thrust
+    xt, yt, zt = tail_rotor.axes(P)
+    F = fr.combine((xt, yt, zt), (ld.fx, ld.fy, -thrust))
+    M = fr.add(fr.scale(ld.torque, zt), fr.cross(fr.arm(P, "tr_hub"), F))
+    return F, M, ld, kin, k_bl
+
+
+#: GenHel's tail interference tables (tail_k{x,z}t_a1_{m6,0,p6}_chi{000..100} in uh60.yaml)
+_WAKE_A1 = (("m6", -6.0), ("0", 0.0), ("p6", 6.0))
+_WAKE_CHI = tuple(range(0, 101, 10))
+
+
+def _hat(x, x0, h):
+    """Linear-interpolation weight of node ``x0`` (spacing ``h``) at ``x``."""
+    return ca.fmax(1.0 - ca.fabs(x - x0) / h, 0.0)
+
+
+def _tail_wake(kin_mr, lam, a1, P):
+    """GenHel's wake skew ``chi = atan2(mu_x, |lambda|) + a1`` (deg) and its tail interference factors
+    ``k_zt`` (downwash) and ``k_xt`` (aft), bilinear in ``(chi, a1)`` clipped to [0, 100] x [-6, 6] deg
+    ([JGH] GenHel.jl ``rotor_if``; ``|lambda|`` smoothed with ``wake_lambda_min`` as in
+    :func:`empennage.wake_factor`). Returns a dict (``kzt``, ``kxt``, ``chi_deg``, ``model``)."""
+    lam_abs = ca.sqrt(lam * lam + P["wake_lambda_min"] ** 2)
+    a1_deg = a1 / fr.DEG
+    chi = ca.atan2(kin_mr.mux, lam_abs) / fr.DEG + a1_deg
+    chi_t, a1_t = fr.clip(chi, 0.0, 100.0), fr.clip(a1_deg, -6.0, 6.0)
+    w_chi = [_hat(chi_t, float(c), 10.0) for c in _WAKE_CHI]
+    kzt = kxt = 0.0
+    for tag, a in _WAKE_A1:
+        wa = _hat(a1_t, a, 6.0)
+        kzt = kzt + wa * sum(w * P[f"tail_kzt_a1_{tag}_chi{c:03d}"] for w, c in zip(w_chi, _WAKE_CHI))
+        kxt = kxt + wa * sum(w * P[f"tail_kxt_a1_{tag}_chi{c:03d}"] for w, c in zip(w_chi, _WAKE_CHI))
+    return {"kzt": kzt, "kxt": kxt, "chi_deg": chi, "model": P["tail_wake_model"]}
+
+
+def _tail_wake_shift(vb_hs, vb_vf, vi, mux, lam, wake, P):
+    """Velocities to give :func:`empennage.stabilator_loads` and :func:`empennage.fin_loads` so that
+    their surfaces feel the main-rotor wake of ``tail_wake_model``: unchanged for 0 (the wake column
+    those functions apply), for 1 shifted by the column's downwash minus GenHel's air velocity
+    ``(-k_xt v_i, 0, k_zt v_i)``."""
+    m = wake["model"]
+    if _is_number(m, 0.0):
+        return vb_hs, vb_vf
+    out = []
+    for vb, pre, k in ((vb_hs, "hs", "hs_k_mr"), (vb_vf, "vf", "vf_k_mr")):
+        wf = empennage.wake_factor(*empennage._hub_offsets(P, pre), mux, lam, P)
+        dz = ca.if_else(m, wake["kzt"] * vi - P[k] * wf * vi, 0.0)
+        dx = ca.if_else(m, -wake["kxt"] * vi, 0.0)
+        out.append(fr.sub(vb, [dx, 0.0, dz]))
+    return out[0], out[1]
+
+
 def rotor_state(vb, om, u, P, rho, wind=None):
     """Lagged rotor state ``z`` (CasADi column, entries :data:`Z_NAMES`) for controls ``u``.
 
@@ -111,8 +348,8 @@ def rotor_state(vb, om, u, P, rho, wind=None):
     """
     vb, om, u = fr.components(vb, "vb"), fr.components(om, "om"), fr.components(u, "u", 4)
     loc = _local(vb, wind)
-    a, lam, delta, _ = main_rotor.state(loc["mr"], om, u, P, rho)
-    at, lam_t, delta_t, _ = tail_rotor.state(loc["tr"], om, u, P, rho)
+    a, lam, delta, _ = _main_rotor_state(loc["mr"], om, u, P, rho)
+    at, lam_t, delta_t, _ = _tail_rotor_state(loc["tr"], om, u, P, rho)
     i_hs = controls.stabilator_incidence(_forward_airspeed_kt(loc["fus"]), controls.collective_stick(u[0], P),
                                          om[1], P)
     return ca.vertcat(a[0], a[1], a[2], at[1], at[2], at[0], lam, lam_t, delta, delta_t, i_hs)
@@ -126,16 +363,19 @@ def _evaluate(vb, om, u, z, P, rho, wind=None):
     zd = dict(zip(Z_NAMES, z))
     a_mr = [zd["a0"], zd["a1"], zd["b1"]]
     a_tr = [zd["a0TR"], zd["a1TR"], zd["b1TR"]]
-    F_mr, M_mr, ld_mr, kin_mr = main_rotor.body_loads(loc["mr"], om, u, a_mr, zd["lambda"], zd["delta"], P, rho)
-    F_tr, M_tr, ld_tr, kin_tr = tail_rotor.body_loads(loc["tr"], om, u, a_tr, zd["lambdaTR"], zd["deltaTR"], P, rho)
+    F_mr, M_mr, ld_mr, kin_mr = _main_rotor_body_loads(loc["mr"], om, u, a_mr, zd["lambda"], zd["delta"], P, rho)
+    F_tr, M_tr, ld_tr, kin_tr, k_bl = _tail_rotor_body_loads(loc["tr"], om, u, a_tr, zd["lambdaTR"], zd["deltaTR"],
+                                                             P, rho)
     vi = (kin_mr.muz - zd["lambda"]) * P["mr_omega"] * P["mr_radius"]
     vi_tr = (kin_tr.muz - zd["lambdaTR"]) * P["tr_omega"] * P["tr_radius"]
     F_fus, M_fus, info_fus = fuselage.loads(loc["fus"], om, vi, P, rho)
-    F_hs, M_hs, info_hs = empennage.stabilator_loads(loc["hs"], om, vi, zd["i_HS"], kin_mr.mux, zd["lambda"], P, rho)
-    F_vf, M_vf, info_vf = empennage.fin_loads(loc["vf"], om, vi, vi_tr, kin_mr.mux, zd["lambda"], P, rho)
+    wake = _tail_wake(kin_mr, zd["lambda"], zd["a1"], P)
+    vb_hs, vb_vf = _tail_wake_shift(loc["hs"], loc["vf"], vi, kin_mr.mux, zd["lambda"], wake, P)
+    F_hs, M_hs, info_hs = empennage.stabilator_loads(vb_hs, om, vi, zd["i_HS"], kin_mr.mux, zd["lambda"], P, rho)
+    F_vf, M_vf, info_vf = empennage.fin_loads(vb_vf, om, vi, vi_tr, kin_mr.mux, zd["lambda"], P, rho)
     parts = {"mr": (F_mr, M_mr), "tr": (F_tr, M_tr), "fus": (F_fus, M_fus), "hs": (F_hs, M_hs), "vf": (F_vf, M_vf)}
     return dict(z=zd, parts=parts, ld_mr=ld_mr, ld_tr=ld_tr, kin_mr=kin_mr, kin_tr=kin_tr, vi=vi, vi_tr=vi_tr,
-                fus=info_fus, hs=info_hs, vf=info_vf)
+                fus=info_fus, hs=info_hs, vf=info_vf, k_bl=k_bl, wake=wake)
 
 
 def wrench(vb, om, u, z, P, rho, wind=None):
@@ -168,10 +408,14 @@ def diagnostics(vb, om, u, z, P, rho, wind=None):
     Keys: ``thrust_lb, H_lb, Y_lb, torque_ftlb, hub_roll_ftlb, hub_pitch_ftlb, power_hp_mr,
     power_hp_tr, power_hp_total, mu, mu_z, lambda, lambda_i, vi_fps, CT, a0_deg, a1_deg, b1_deg,
     thrust_tr_lb, torque_tr_ftlb, lambda_tr, vi_tr_fps, CT_tr, a0TR_deg, a1TR_deg, b1TR_deg,
-    i_HS_deg, alpha_fus_deg, psi_fus_deg, q_fus_psf, alpha_hs_deg, alpha_vf_deg, wake_hs, wake_vf``
-    and per component ``<c>_X_lb, <c>_Y_lb, <c>_Z_lb, <c>_L_ftlb, <c>_M_ftlb, <c>_N_ftlb`` for
+    i_HS_deg, alpha_fus_deg, psi_fus_deg, q_fus_psf, alpha_hs_deg, alpha_vf_deg, wake_hs, wake_vf,
+    chi_wake_deg, k_zt, k_xt, tr_blockage, thrust_tr_net_lb`` and per component ``<c>_X_lb, <c>_Y_lb, <c>_Z_lb, <c>_L_ftlb, <c>_M_ftlb, <c>_N_ftlb`` for
     ``c`` in ``mr, tr, fus, hs, vf`` (body axes at the c.g.). ``H`` is + aft, ``Y`` + right (shaft
     axes); powers are shaft powers ``Q Omega`` in hp; angles of attack include downwash.
+    ``chi_wake_deg``, ``k_zt``, ``k_xt``: GenHel's wake skew (deg) and tail interference factors
+    (computed whatever ``tail_wake_model``; used only when it is 1); ``tr_blockage`` the fin
+    blockage factor and ``thrust_tr_net_lb`` the tail-rotor thrust after it (``thrust_tr_lb``
+    is the rotor's own).
     """
     ev = _evaluate(vb, om, u, z, P, rho, wind)
     zd, ld, lt, km = ev["z"], ev["ld_mr"], ev["ld_tr"], ev["kin_mr"]
@@ -194,6 +438,8 @@ def diagnostics(vb, om, u, z, P, rho, wind=None):
         "q_fus_psf": ev["fus"]["q"],
         "alpha_hs_deg": ev["hs"]["alpha"] / fr.DEG, "alpha_vf_deg": ev["vf"]["alpha"] / fr.DEG,
         "wake_hs": ev["hs"]["wake"], "wake_vf": ev["vf"]["wake"],
+        "chi_wake_deg": ev["wake"]["chi_deg"], "k_zt": ev["wake"]["kzt"], "k_xt": ev["wake"]["kxt"],
+        "tr_blockage": ev["k_bl"], "thrust_tr_net_lb": ev["k_bl"] * lt.thrust,
     }
     for name, (Fp, Mp) in ev["parts"].items():
         for axis, val in zip("XYZ", Fp):
