@@ -39,9 +39,11 @@ benchmark: install
 ## that the text quotes them as computed.
 docs-figures: install
 	$(PY) scripts/docs_figures.py --write
+	$(PY) scripts/modes_figure.py --write-docs
 
 check-docs: install
 	$(PY) scripts/docs_figures.py --check
+	$(PY) scripts/modes_figure.py --check-docs
 
 ## The derived equations as a PDF (needs pdflatex).
 equations:

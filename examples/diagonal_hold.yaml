@@ -1,7 +1,8 @@
 # A diagonal move with a hold: raise 20 ft, move 600 ft forward and 600 ft right together
 # in 80 s (along the bar axis: psi3 = -45 deg), hold 20 s, come back 300 ft each way in
-# 60 s, lower, hold. Moving along the bar, helicopter 1 leads and the load-sharing
-# difference T1 - T2 is larger than in the paper's mission.
+# 60 s, lower, hold. Moving along the bar, helicopter 1 leads; the load-sharing
+# difference abs(T1 - T2) peaks near 700 lb (asserted in tests/test_mission.py), below the
+# paper's mission's 880 lb: this move is slower.
 mission:
   end_time_s: 320
   segments:

@@ -1,17 +1,26 @@
 """Plot the container's static aerodynamic coefficients and estimate its yaw in the paper's mission.
 
-    /work/venv/bin/python scripts/load_aero_plot.py [--out docs/figures/load_coefficients.png]
+    .venv/bin/python scripts/load_aero_plot.py [--out DIR]      (a few seconds)
+    .venv/bin/python scripts/load_aero_plot.py --quick [--out DIR]
 
-Writes the figure of force and moment coefficients (on S_ref = 64 ft^2, l_ref = 20 ft) against
-sideslip and angle of attack, and prints (a) the sanity values quoted in docs/load_aero.md and
-(b) a one-degree-of-freedom estimate of the load's yaw psi4(t) in the paper's mission (Eq. 62):
-the load translates along +x at the command speed of xbar, in still air, and yaws freely about
-its ball joint under the aerodynamic yaw moment alone (Izz4 from paper Table 1).
+Writes load_coefficients.png (default: docs/figures/; an --out ending in .png names the file
+itself), the figure of force and moment coefficients of twinlift.aero.load
+(twinlift/aero/data/load.yaml; on S_ref = 64 ft^2, l_ref = 20 ft) against sideslip and angle of
+attack, and prints (a) the sanity values quoted in docs/load_aero.md (sea level, 25 kt) and (b) a
+one-degree-of-freedom estimate of the load's yaw psi4(t) in the paper's mission (Eq. 62): the
+load translates along +x at the command speed of xbar, in still air, and yaws freely about its
+ball joint under the aerodynamic yaw moment alone (Izz4 from paper Table 1), for five variants
+of x_cp0 and K_rate.
+
+--quick draws the curves at 5-deg steps instead of 0.5 deg, estimates the yaw for the default
+and x_cp0 = 0 only, and writes the figure into --out (default: a new temporary folder), never
+into docs/.
 """
 
 from __future__ import annotations
 
 import argparse
+import tempfile
 from pathlib import Path
 
 import casadi as ca
@@ -27,11 +36,14 @@ from twinlift.aero import load  # noqa: E402
 RHO = 0.0023769        # slug/ft^3, sea level
 IZZ4 = 39709.96        # slug ft^2, paper Table 1
 KT = 1.6878099         # ft/s per knot
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+FIGURE = "load_coefficients.png"
 
 
-def plot(out: Path, PL):
-    beta = np.radians(np.linspace(-90, 90, 361))
-    alpha = np.radians(np.linspace(-180, 180, 721))
+def plot(out: Path, PL, step_deg=0.5):
+    beta = np.radians(np.linspace(-90, 90, int(round(180 / step_deg)) + 1))
+    alpha = np.radians(np.linspace(-180, 180, int(round(360 / step_deg)) + 1))
     fig, axs = plt.subplots(2, 2, figsize=(11, 8), sharex="col")
     styles = {"CX": "C0", "CY": "C1", "CZ": "C2", "CD": "k", "CL": "C4",
               "Cl": "C0", "Cm": "C1", "Cn": "C2"}
@@ -113,19 +125,34 @@ def yaw_estimate(PL, label):
           f"final {psi[-1]:.0f} deg")
 
 
+VARIANTS = (({}, "default (x_cp0 = 3 ft, K_rate = 1)"), ({"K_rate": 0.0}, "x_cp0 = 3 ft, no rate damping"),
+            ({"x_cp0": 5.0}, "x_cp0 = 5 ft"), ({"x_cp0": 0.0}, "x_cp0 = 0 (forces only)"),
+            ({"x_cp0": -3.0}, "x_cp0 = -3 ft (opposite sign)"))
+
+
+def figure_path(out, quick):
+    """The figure's file: in --out (a name ending in .png: that file), else docs/figures
+    (--quick: a new temporary folder; never docs/)."""
+    if out is None:
+        return (Path(tempfile.mkdtemp(prefix="twinlift-load-")) if quick else DOCS / "figures") / FIGURE
+    if quick and (out.resolve() == DOCS or DOCS in out.resolve().parents):
+        raise SystemExit(f"--quick writes nothing into docs/: choose another --out than {out}")
+    return out if out.suffix == ".png" else out / FIGURE
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("docs/figures/load_coefficients.png"))
+    ap.add_argument("--quick", action="store_true", help="5-deg curves; the yaw of two variants only")
+    ap.add_argument("--out", type=Path, metavar="DIR",
+                    help="folder of the figure, or the .png file (default docs/figures; with --quick a "
+                         "temporary folder)")
     args = ap.parse_args(argv)
     PL = load.load_params()
-    plot(args.out, PL)
+    plot(figure_path(args.out, args.quick), PL, step_deg=5.0 if args.quick else 0.5)
     sanity(PL)
     print("1-DOF yaw of the load in the mission (translation at the xbar command speed, still air):")
-    yaw_estimate(PL, "default (x_cp0 = 3 ft, K_rate = 1)")
-    yaw_estimate(load.load_params({"K_rate": 0.0}), "x_cp0 = 3 ft, no rate damping")
-    yaw_estimate(load.load_params({"x_cp0": 5.0}), "x_cp0 = 5 ft")
-    yaw_estimate(load.load_params({"x_cp0": 0.0}), "x_cp0 = 0 (forces only)")
-    yaw_estimate(load.load_params({"x_cp0": -3.0}), "x_cp0 = -3 ft (opposite sign)")
+    for over, label in (VARIANTS[::3] if args.quick else VARIANTS):
+        yaw_estimate(load.load_params(over), label)
 
 
 if __name__ == "__main__":

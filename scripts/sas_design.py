@@ -5,14 +5,23 @@ of twinlift/data/sas.yaml to the hover linearization of one free UH-60A, compare
 gains stored in sas.yaml, and prints in markdown (for docs/sas.md): the on-axis derivatives, the
 gains, the hover eigenvalues without and with the SAS (free helicopter at 16,400 lb, and
 hovering with the 12,300 lb cable load at h = 3.6 ft below the c.g. as a force that stays
-vertical), the sign checks and the authority. Writes docs/figures/sas_eigenvalues.png.
+vertical), the sign checks, the authority and the slowest roots at low speed (0, 10, 25 and
+40 kt, same gains). Writes sas_eigenvalues.png (default: docs/figures/). Model: twinlift.linearize
+(one UH-60A, twinlift/aero/data/uh60.yaml); cable load (m3 + m4) g / 2 (paper-notes.md), h from
+paper Table 1.
 
-    python scripts/sas_design.py            (about 3 s)
+    .venv/bin/python scripts/sas_design.py [--out DIR]            (about 3 s)
+    .venv/bin/python scripts/sas_design.py --quick [--out DIR]
+
+--quick prints the same tables but the low-speed one at 0 and 40 kt only, and writes the figure
+into --out (default: a new temporary folder), never into docs/.
 """
 
 from __future__ import annotations
 
+import argparse
 import math
+import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -26,7 +35,10 @@ from twinlift import sas_gains  # noqa: E402
 from twinlift.sas import GAIN_NAMES  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-FIGURE = ROOT / "docs" / "figures" / "sas_eigenvalues.png"
+DOCS = ROOT / "docs"
+FIGURE = "sas_eigenvalues.png"    # in docs/figures unless --out
+SPEEDS_KT = (0.0, 10.0, 25.0, 40.0)
+QUICK_SPEEDS_KT = (0.0, 40.0)
 CABLE_LOAD_LB = 12300.0   # (m3 + m4) g / 2, paper-notes.md static check
 H_FT = 3.6                # paper Table 1
 UNITS = {"K_w": "in/(ft/s)", "K_q": "in/(rad/s)", "K_theta": "in/rad", "K_p": "in/(rad/s)",
@@ -113,7 +125,7 @@ def _draw(ax, op, cl, title, zoom):
     ax.legend(fontsize=8, loc="best")
 
 
-def speed_table(gains, speeds=(0.0, 10.0, 25.0, 40.0)):
+def speed_table(gains, speeds=SPEEDS_KT):
     """Slowest non-heading root without and with the SAS at low speed (gains unchanged)."""
     lines = ["| airspeed (kt) | free: max Re without | with SAS | loaded: max Re without | with SAS |",
              "|---|---|---|---|---|"]
@@ -128,7 +140,7 @@ def speed_table(gains, speeds=(0.0, 10.0, 25.0, 40.0)):
     return "\n".join(lines)
 
 
-def plot(results):
+def plot(results, path):
     fig, axes = plt.subplots(2, len(results), figsize=(12, 9))
     for j, (title, (op, cl)) in enumerate(results.items()):
         _draw(axes[0, j], op, cl, title, zoom=False)
@@ -136,12 +148,27 @@ def plot(results):
     fig.suptitle("UH-60A hover eigenvalues without (x, grey names) and with (o, black names) the SAS\n"
                  "rigid body + quasi-steady aerodynamics, twinlift.linearize; heading root at 0", fontsize=10)
     fig.tight_layout()
-    FIGURE.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(FIGURE, dpi=130)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
     plt.close(fig)
 
 
-def main():
+def out_dir(out, quick):
+    """The figure's folder: --out, else docs/figures (--quick: a new temporary folder; never docs/)."""
+    if out is None:
+        return Path(tempfile.mkdtemp(prefix="twinlift-sas-")) if quick else DOCS / "figures"
+    if quick and (out.resolve() == DOCS or DOCS in out.resolve().parents):
+        raise SystemExit(f"--quick writes nothing into docs/: choose another --out than {out}")
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="the low-speed table at 0 and 40 kt only")
+    ap.add_argument("--out", type=Path, metavar="DIR",
+                    help="folder of the figure (default docs/figures; with --quick a temporary folder)")
+    args = ap.parse_args(argv)
+    figure = out_dir(args.out, args.quick) / FIGURE
     gains, authority = sas_gains.load_sas()
     targets = sas_gains.design_targets()
     cs = cases()
@@ -179,9 +206,9 @@ def main():
           f"5 ft/s sink: delta_c {abs(g['K_w']) * 5:.2f} in\n")
     print(authority_table(gains, authority), "\n")
     print("## Low speed, same gains (bank-mode trims)\n")
-    print(speed_table(gains), "\n")
-    plot(results)
-    print(f"wrote {FIGURE.relative_to(ROOT)}")
+    print(speed_table(gains, QUICK_SPEEDS_KT if args.quick else SPEEDS_KT), "\n")
+    plot(results, figure)
+    print(f"wrote {figure.resolve().relative_to(ROOT) if ROOT in figure.resolve().parents else figure}")
 
 
 if __name__ == "__main__":

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import sys
 
-import numpy as np
 
 from twinlift import Mission
 from twinlift.examples import path as example

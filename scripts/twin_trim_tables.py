@@ -2,7 +2,18 @@
 trim to the helicopter weight and to h, and the paper's settle method against the
 rootfinder.
 
-    python scripts/twin_trim_tables.py [--no-settle]
+Trims: twinlift.trim.trim (Eq. 59, two UH-60As of 16,400 lb, parameters of
+twinlift/data/parameters.yaml, sea level); the paper's Table 2 from twinlift/data/references.yaml.
+The settle method (twinlift.trim.settle) flies the closed loop from the h = 0 trim with the
+hold-loop gains of twinlift.trim.settle_control_vector for up to 1500 s. Prints only;
+writes no files.
+
+    .venv/bin/python scripts/twin_trim_tables.py [--no-settle]     (a few seconds)
+    .venv/bin/python scripts/twin_trim_tables.py --quick
+
+--quick trims the Table 2 cases and three of the seven sensitivity cases, and lets the closed
+loop settle for 120 s instead of up to 1500 s (not long enough to come to rest: the
+difference it prints is not the converged one).
 """
 
 from __future__ import annotations
@@ -19,8 +30,9 @@ sys.path.insert(0, str(ROOT))
 
 from twinlift import params, references, system, trim  # noqa: E402
 
-RHO = 0.0023769
-G = 32.174
+RHO = 0.0023769   # slug/ft^3, sea level (the mission files' system.air_density_slug_ft3)
+G = 32.174        # ft/s^2 (parameters.yaml g)
+SETTLE_S, QUICK_SETTLE_S = 1500.0, 120.0   # simulated seconds of the settle method at most
 KEYS = ("phi", "theta", "theta0", "B1s", "A1s", "theta0TR")
 PAPER = {h: [row[f"{k}_deg"] for k in KEYS] for h, row in references.table2().items()}
 TOL = (0.5, 0.5, 1.0, 1.0, 1.0, 2.0)
@@ -32,8 +44,10 @@ def row(t):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--no-settle", action="store_true")
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--no-settle", action="store_true", help="skip the settle method")
+    ap.add_argument("--quick", action="store_true",
+                    help="three sensitivity cases; settle for 120 s instead of up to 1500 s")
     args = ap.parse_args(argv)
     plant = system.Plant()
     P = params.defaults()
@@ -62,15 +76,16 @@ def main(argv=None) -> int:
     for h in (0.0, 1.8, 5.4):
         cases.append((f"h = {h:g} ft", {"h1": h, "h2": h}))
     cases.append(("load 10 % heavier", {"m4": P["m4"] * 1.1}))
+    if args.quick:
+        cases = cases[:2] + cases[-1:]
     for name, over in cases:
         t = trim.trim(plant, dict(P, **over), RHO)
         print(f"| {name} | " + " | ".join(f"{v:.2f}" for v in row(t)) + f" | {t.T[0]:.0f} |")
 
     if not args.no_settle:
-        sys.path.insert(0, str(ROOT / "tests"))
-        from test_twin_trim import hold_control_vector
         t0 = time.perf_counter()
-        r = trim.settle(plant, P, RHO, trims[0.0], hold_control_vector(plant), duration=1500.0)
+        r = trim.settle(plant, P, RHO, trims[0.0], trim.settle_control_vector(),
+                        duration=QUICK_SETTLE_S if args.quick else SETTLE_S)
         ref = trims[3.6]
         diff = np.degrees(np.r_[r.attitudes - ref.attitudes, r.u - ref.u])
         print("\n## The paper's method (settle from the h = 0 trim) against the rootfinder, h = 3.6 ft\n")

@@ -1,20 +1,27 @@
 """UH-60A level-flight trim sweep against NASA TM-85890 Table 4, and power required.
 
-Writes docs/figures/uh60_trim_sweep.png and docs/figures/uh60_power.png and prints, in markdown,
+Writes uh60_trim_sweep.png and uh60_power.png (default: docs/figures/) and prints, in markdown,
 the validation summary of docs/uh60.md (hover check and compact sweep), the Table 4 comparison (also
 with the alternative vf_k_tr = 1, tail-rotor wash on the fin), the trim internals and the paper's
-Table 2 (hover with the cable load) comparison.
+Table 2 (hover with the cable load) comparison. Model: twinlift.trim_single (one UH-60A,
+twinlift/aero/data/uh60.yaml, 16,400 lb, sea level).
 
-    python scripts/uh60_sweep.py [--set name=value ...]
+    .venv/bin/python scripts/uh60_sweep.py [--set name=value ...] [--out DIR]     (a few seconds)
+    .venv/bin/python scripts/uh60_sweep.py --quick [--out DIR]
+
+--quick computes every table as above but the figures' sweep at 6 airspeeds instead of 35, and
+writes the figures into --out (default: a new temporary folder), never into docs/.
 
 Table 4 (16,400 lb, GenHel trim as transcribed by coasho/DecisionDRLTest aircraft/uh60/uh60.toml
-[targets]) is given in TM senses here: longitudinal stick + aft. The model's sticks include the
+[targets]) and the paper's Table 2 come from twinlift/data/references.yaml (twinlift.references,
+sources there). Sticks are in TM senses: longitudinal + aft. The model's sticks include the
 steady pitch bias actuator (TM-85890 Fig. 11); "no PBA" columns are without it.
 """
 
 from __future__ import annotations
 
 import argparse
+import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -28,7 +35,10 @@ from twinlift.aero import uh60  # noqa: E402
 from twinlift.cli.trim import parse_sets  # noqa: E402
 from twinlift.trim_single import trim_single, trim_wrench  # noqa: E402
 
-FIG_DIR = Path(__file__).resolve().parents[1] / "docs" / "figures"
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+FIG_DIR = DOCS / "figures"
+FINE_KT = [0, 1, 5] + list(range(10, 161, 5))   # the figures' sweep
+QUICK_KT = [0, 1, 40, 80, 120, 160]             # the same with --quick
 
 # TM-85890 Table 4 and the paper's Table 2 (twinlift/data/references.yaml, sources there):
 # Table 4: kt -> (delta_e + aft, delta_a, delta_c, delta_p) in, theta, phi deg
@@ -153,16 +163,30 @@ def plot_power(fine, path):
     plt.close(fig)
 
 
+def out_dir(out, quick):
+    """The figures' folder: --out, else docs/figures (--quick: a new temporary folder; never docs/)."""
+    if out is None:
+        return Path(tempfile.mkdtemp(prefix="twinlift-uh60-")) if quick else FIG_DIR
+    if quick and (out.resolve() == DOCS or DOCS in out.resolve().parents):
+        raise SystemExit(f"--quick writes nothing into docs/: choose another --out than {out}")
+    return out
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="sets")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="sets",
+                        help="override an entry of twinlift/aero/data/uh60.yaml (repeatable)")
+    parser.add_argument("--quick", action="store_true", help="the figures' sweep at 6 airspeeds instead of 35")
+    parser.add_argument("--out", type=Path, metavar="DIR",
+                        help="folder of the figures (default docs/figures; with --quick a temporary folder)")
     args = parser.parse_args(argv)
+    out = out_dir(args.out, args.quick)
     P = uh60.load_params(parse_sets(args.sets))
     results = {v: trim_single(v, P) for v in TABLE4}
-    fine = {v: trim_single(v, P) for v in [0, 1, 5] + list(range(10, 161, 5))}
-    FIG_DIR.mkdir(parents=True, exist_ok=True)
-    plot_sweep(fine, results, FIG_DIR / "uh60_trim_sweep.png")
-    plot_power(fine, FIG_DIR / "uh60_power.png")
+    fine = {v: trim_single(v, P) for v in (QUICK_KT if args.quick else FINE_KT)}
+    out.mkdir(parents=True, exist_ok=True)
+    plot_sweep(fine, results, out / "uh60_trim_sweep.png")
+    plot_power(fine, out / "uh60_power.png")
     print("## Hover check (1 kt) against TM-85890 Table 4\n")
     print(hover_check_markdown(results[1]))
     print("\n## Validation summary sweep (model / Table 4)\n")
@@ -178,7 +202,7 @@ def main(argv=None):
     print(table2_markdown(P))
     best = min(fine, key=lambda x: fine[x].power_hp_total)
     print(f"\nminimum power {fine[best].power_hp_total:.0f} hp at {best} kt; hover (0 kt) {fine[0].power_hp_total:.0f} hp")
-    print(f"wrote {FIG_DIR / 'uh60_trim_sweep.png'} and {FIG_DIR / 'uh60_power.png'}")
+    print(f"wrote {out / 'uh60_trim_sweep.png'} and {out / 'uh60_power.png'}")
 
 
 if __name__ == "__main__":

@@ -257,8 +257,12 @@ def test_good_file_with_exponent_numbers_loads(tmp_path):
 
 
 def test_examples_load():
+    """Every example mission file loads (campaign files are tested in test_campaign.py)."""
     from twinlift import config
-    for p in sorted(Path(__file__).resolve().parents[1].glob("examples/*.yaml")):
+    files = [p for p in sorted(Path(__file__).resolve().parents[1].glob("examples/*.yaml"))
+             if not p.name.startswith("campaign_")]
+    assert len(files) >= 12
+    for p in files:
         config.load(p)
 
 

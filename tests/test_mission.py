@@ -182,6 +182,11 @@ def test_twinlift_trim_refuses_controls_beyond_limits(capsys):
     assert "theta01 = " in err and "(limits 13, 29)" in err and "theta0TR1 = " in err
     with pytest.raises(TrimError):
         Mission.from_yaml(EX / "paper_mission.yaml", {"m4": 3000}).trim()
+    # --ignore-limits reports the same trim instead (the 39.2-deg collective, 50.3-deg tail rotor)
+    assert trim_cli.main([str(EX / "paper_mission.yaml"), "--set", "m4=3000", "--ignore-limits", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["helicopters"][0]["theta0_deg"] == pytest.approx(39.23, abs=0.01)
+    assert d["helicopters"][0]["theta0TR_deg"] == pytest.approx(50.26, abs=0.01)
 
 
 # ---------------------------------------------------------------- paths and schemes
@@ -250,6 +255,8 @@ def test_other_examples_fly(example):
         assert 5.0 < c["lateral_deviation"]["value"] < 6.0
     elif example.startswith("diagonal"):
         assert d["x4"].iloc[-1] == pytest.approx(300.0, abs=1.0) and d["y4"].iloc[-1] == pytest.approx(300.0, abs=1.0)
+        # the figure the example's comment quotes (698 lb measured; +-100 lb)
+        assert 600.0 < (d["T1"] - d["T2"]).abs().max() < 800.0
     else:
         assert c["lateral_deviation_vanishes"]["value"] < 1.0
 

@@ -16,14 +16,13 @@ import os
 import resource
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import BIN
+from conftest import BIN, EX
 from twinlift import compiled, model, params
 from twinlift.errors import ConfigError
 
@@ -481,3 +480,32 @@ def test_14_model_functions_check_their_arguments():
     with pytest.raises(ConfigError) as err:
         model.energy(x, P, cables="rubber")
     assert "\n" not in str(err.value)
+
+
+def test_missing_manifest_is_one_line_exit_6(tmp_path):
+    """generated/manifest.json unreadable (a broken install): the tool says so in one line
+    with exit 6 (InstallationError), not a traceback at import."""
+    script = (
+        "import importlib.resources as r, pathlib, sys\n"
+        "orig = r.files\n"
+        "r.files = lambda pkg: pathlib.Path('/nonexistent') if pkg == 'twinlift.generated' else orig(pkg)\n"
+        "from twinlift.cli import sim\n"
+        f"sys.exit(sim.main([{str(EX / 'paper_mission.yaml')!r}, '--out', 'o']))\n")
+    r = subprocess.run([str(BIN / "python"), "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 6, r.stderr
+    assert "Traceback" not in r.stderr and r.stderr.count("\n") == 1
+    assert "manifest.json" in r.stderr and "make generate" in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_equations_tool_missing_install_is_exit_6(tmp_path):
+    """twinlift-equations with generated/ missing: one line, exit 6 like every other tool."""
+    script = (
+        "import importlib.resources as r, pathlib, sys\n"
+        "orig = r.files\n"
+        "r.files = lambda pkg: pathlib.Path('/nonexistent') if pkg == 'twinlift.generated' else orig(pkg)\n"
+        "from twinlift.cli import equations\n"
+        "sys.exit(equations.main(['heli1-moment']))\n")
+    r = subprocess.run([str(BIN / "python"), "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 6, r.stderr
+    assert "Traceback" not in r.stderr and r.stderr.count("\n") == 1 and "make generate" in r.stderr

@@ -8,8 +8,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from twinlift import configuration, controller, mission, params, references, signals, system, trim
-from twinlift.aero import uh60
+from twinlift import configuration, params, references, system, trim
 from twinlift.cli import trim as trim_cli
 
 RHO = 0.0023769
@@ -80,25 +79,10 @@ def test_moving_the_attachment_point_moves_the_trim_like_the_paper(trims):
     assert b["A1s_deg"] < a["A1s_deg"] and TABLE2[3.6]["A1s"] < TABLE2[0.0]["A1s"]
 
 
-def hold_control_vector(plant):
-    """The settle method's control vector: Table 3 with integral action on x4 - xbar,
-    y4 - ybar and the headings, heading held (K_P = 0.25)."""
-    KP = np.array(controller.TABLE3["K_P"], float)
-    KD = np.array(controller.TABLE3["K_D"], float)
-    KI = np.array(controller.TABLE3["K_I"], float)
-    KI[6:8] = 0.005
-    KP[[10, 13]] = 0.25
-    KI[[10, 13]] = 0.01
-
-    def make(tr):
-        return mission.control_vector(tr, {"K_P": KP, "K_D": KD, "K_I": KI})
-    return make
-
-
 def test_settle_method_reaches_the_rootfinder_trim(plant, P, trims):
     """The paper's method for h = 3.6 ft (start from the h = 0 trim, let the closed loop
     come to rest) lands on the rootfinder's trim within 0.01 deg."""
-    r = trim.settle(plant, P, RHO, trims[0.0], hold_control_vector(plant), duration=1500.0)
+    r = trim.settle(plant, P, RHO, trims[0.0], trim.settle_control_vector(), duration=1500.0)
     ref = trims[3.6]
     # it started away from the answer ...
     assert np.abs(np.degrees(trims[0.0].attitudes - ref.attitudes)).max() > 0.3

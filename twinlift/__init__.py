@@ -23,13 +23,25 @@ __version__ = "0.2.0"
 
 from .errors import (ConfigError, InstallationError, Interrupted, OutputError, RunFailure, TrimError,  # noqa: E402
                      TwinliftError, UnknownNameError)
-from .mission import Mission  # noqa: E402
-from .run import Run  # noqa: E402
+
+
+def __getattr__(name):
+    # Mission and Run load on first use, so that `import twinlift` (and the command-line
+    # tools, which import it first) stays light and a broken installation is reported by
+    # the tools as one line (exit 6) instead of a traceback at import
+    if name == "Mission":
+        from .mission import Mission
+        return Mission
+    if name == "Run":
+        from .run import Run
+        return Run
+    raise AttributeError(f"module 'twinlift' has no attribute {name!r}")
 
 __all__ = ["Mission", "Run", "TwinliftError", "ConfigError", "TrimError", "RunFailure", "OutputError",
            "InstallationError", "Interrupted", "UnknownNameError", "load", "__version__"]
 
 
-def load(path, overrides=None) -> Mission:
-    """A mission from its file (Mission.from_yaml)."""
+def load(path, overrides=None):
+    """A mission from its file: Mission.from_yaml(path, overrides)."""
+    from .mission import Mission
     return Mission.from_yaml(path, overrides)

@@ -151,9 +151,9 @@ def _cpu_id() -> str:
 #: the trims): editing them does not invalidate compiled code
 _NOT_IN_FUNCTIONS = {"cli", "config", "results.py", "plots.py", "scorecard.py", "mission.py", "run.py",
                      "commands.py", "references.py", "trim_single.py", "linearize.py", "outdir.py",
-                     "sas_gains.py", "trim.py", "__init__.py", "atmosphere.py", "campaign.py", "modes.py",
-                     "view.py", "errors.py", "tables.py", "params.py", "provenance.py", "routes.py",
-                     "monitors.py", "data", "campaign", "ratings.py"}
+                     "sas_gains.py", "trim.py", "__init__.py", "atmosphere.py", "modes.py", "linear.py",
+                     "view.py", "errors.py", "tables.py", "params.py", "routes.py",
+                     "data", "campaign", "ratings.py", "progress.py"}
 _SOURCE_KEY: dict = {}
 
 
@@ -187,11 +187,8 @@ def _digest(*parts: str, flags=()) -> str:
 
 
 def _file_sha(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
+    from .outdir import file_sha256
+    return file_sha256(path)
 
 
 def _record_path(lib: Path) -> Path:

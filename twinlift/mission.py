@@ -24,10 +24,8 @@ used in).
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -152,9 +150,17 @@ class Mission:
         return out
 
     # ------------------------------------------------------------ trim, prepare, run
-    def trim(self) -> twin_trim.TwinTrim:
+    def trim(self, enforce_limits: bool = True) -> twin_trim.TwinTrim:
         """The initial condition (twinlift.trim): Eq. 59 hover in still air, else steady flight
-        of the whole formation in the mission's steady wind (cached)."""
+        of the whole formation in the mission's steady wind (cached). enforce_limits False:
+        return a trim whose blade angles lie beyond the limits instead of raising TrimError
+        (for study: it cannot be flown)."""
+        if not enforce_limits:
+            c = self.config
+            x4, y4 = c.trim.load_position_ft
+            return twin_trim.trim(self.plant, self.parameters, self.rho, load_position=(x4, y4, -c.trim.load_height_ft),
+                                  psi_bar=c.trim.bar_heading_deg * DEG, limits=self.limits, aero=self.aero,
+                                  wind=air_data.trim_wind(c), velocity=air_data.trim_velocity(c))
         if self._trim is None:
             c = self.config
             x4, y4 = c.trim.load_position_ft
@@ -171,6 +177,18 @@ class Mission:
             self._trim = tr
         return self._trim
 
+    def control_vector(self, trim=None) -> np.ndarray:
+        """The control law's parameter vector (signals.CTRL) for flying from trim (default
+        the mission's): its gains (Eq. 58), limits, SAS (Eq. 44) and swing damping."""
+        c = self.config
+        tr = self.trim() if trim is None else trim
+        sas_g, sas_auth = sas_gains.load_sas(c.system.sas.gains)
+        if c.system.sas.authority_in is not None:
+            sas_auth = np.asarray(c.system.sas.authority_in, float)
+        if not c.system.sas.enabled:
+            sas_g = np.zeros(6)
+        return control_vector(tr, named_gains(c), self.limits, sas_g, sas_auth, c.mission.swing_damping.gains())
+
     def prepare(self, jit: bool = True) -> "Setup":
         """Everything the flight needs: the trim, the compiled step, gains, commands, air."""
         t0 = time.perf_counter()
@@ -183,13 +201,7 @@ class Mission:
         y_trim = np.array(model.fn("outputs")(tr.x[:signals.NX1])).ravel()
         gains = named_gains(c)
         lo, hi = self.limits
-        sas_g, sas_auth = sas_gains.load_sas(c.system.sas.gains)
-        if c.system.sas.authority_in is not None:
-            sas_auth = np.asarray(c.system.sas.authority_in, float)
-        if not c.system.sas.enabled:
-            sas_g = np.zeros(6)
-        sw = c.mission.swing_damping
-        ctrl = control_vector(tr, gains, (lo, hi), sas_g, sas_auth, sw.gains())
+        ctrl = self.control_vector(tr)
         P, Pc = self.parameters, self.controller_parameters
         a = self.aero
         setup = Setup(mission=self, plant=self.plant, P=P, Pc=Pc, rho=self.rho, trim=tr, stepper=stepper,
@@ -410,12 +422,13 @@ class _Monitor:
 
         def why_att(k):
             j = int(np.argmax(np.abs(att[:, k])))
-            return (f"{signals.ATTITUDE_NAMES[j]} = {att[j, k]:.3g} deg beyond failure.max_attitude_deg = "
+            return (f"{signals.ATTITUDE_NAMES[j]} = {_past(att[j, k], f.max_attitude_deg)} deg beyond "
+                    f"failure.max_attitude_deg = "
                     f"{f.max_attitude_deg:g} deg (outside the model's envelope)")
         checks.append((np.abs(att).max(axis=0) > f.max_attitude_deg, "attitude", why_att))
         V = np.vstack([np.linalg.norm(X[sl], axis=0) for sl in signals.HELI_VELOCITY]) / KT
         checks.append((V.max(axis=0) > f.max_airspeed_kt, "airspeed", lambda k: (
-            f"helicopter {int(np.argmax(V[:, k])) + 1} speed {V[:, k].max():.3g} kt beyond "
+            f"helicopter {int(np.argmax(V[:, k])) + 1} speed {_past(V[:, k].max(), f.max_airspeed_kt)} kt beyond "
             f"failure.max_airspeed_kt = {f.max_airspeed_kt:g} kt (outside the model's envelope)")))
         psi = X[[signals.STATE.index("psi1"), signals.STATE.index("psi2")], :]
         if self.heading_stiff:
@@ -424,7 +437,8 @@ class _Monitor:
             ref, what = self.psi_trim[:, None], "from the trim heading (headings only damped: Table 3's K_P = 0)"
         herr = np.degrees(np.abs((psi - ref + np.pi) % (2 * np.pi) - np.pi))
         checks.append((herr.max(axis=0) > f.max_heading_error_deg, "heading", lambda k: (
-            f"helicopter {int(np.argmax(herr[:, k])) + 1} heading {herr[:, k].max():.3g} deg {what}, beyond "
+            f"helicopter {int(np.argmax(herr[:, k])) + 1} heading {_past(herr[:, k].max(), f.max_heading_error_deg)} "
+            f"deg {what}, beyond "
             f"failure.max_heading_error_deg = {f.max_heading_error_deg:g} deg")))
         if f.max_power_hp is not None:
             P = np.vstack([out["power"][0] + out["power"][1], out["power"][2] + out["power"][3]]) / 550.0
@@ -466,6 +480,16 @@ class _Monitor:
             t0, which = since[hit]
             cause += f"; the controls had been saturated since t = {t0:.2f} s ({which} first)"
         return hit, cause, kind
+
+
+def _past(value: float, limit: float) -> str:
+    """value with 3 significant digits, or as many more as it takes (up to 8) to read
+    different from the limit it has passed ("6.0004", not "6", beyond 6)."""
+    for digits in range(3, 9):
+        text = f"{value:.{digits}g}"
+        if float(text) != float(f"{abs(limit):.{digits}g}") * (1 if value >= 0 else -1):
+            return text
+    return text
 
 
 def fly(setup: Setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> Flight:

@@ -1,6 +1,6 @@
 """A results folder, written as a transaction: locked, staged beside it, swapped in.
 
-    with OutputFolder("results/x", overwrite=True, prog="twinlift-sim") as out:
+    with OutputFolder("results/x", overwrite=True) as out:
         out.path("timeseries.csv")          # a file in the staging folder
         ...
         out.commit(["timeseries.csv", ...])  # move the new files in; summary.json last
@@ -39,7 +39,8 @@ RECORD = ".twinlift-files.json"
 SUMMARY = "summary.json"
 
 
-def _sha(path: Path) -> str:
+def file_sha256(path: Path) -> str:
+    """sha256 of a file's bytes (hex), read in 1-MB blocks."""
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
@@ -82,6 +83,11 @@ def normalize(folder) -> Path:
     return Path(os.path.normpath(os.path.abspath(os.fspath(folder))))
 
 
+def is_results_folder(folder) -> bool:
+    """Whether folder holds a record of twinlift's files (a run's results)."""
+    return (Path(folder) / RECORD).is_file()
+
+
 class OutputFolder:
     """One run's access to a results folder (see the module docstring)."""
 
@@ -113,6 +119,9 @@ class OutputFolder:
                 shutil.rmtree(self.stage)
             self.stage.mkdir()
             (self.stage / ".owner.json").write_text(json.dumps(_owner()))
+        except OutputError:  # already one line about this folder (OutputError is an OSError)
+            self.__exit__(None, None, None)
+            raise
         except OSError as exc:
             self.__exit__(None, None, None)
             raise OutputError(f"{self.what} {self.given}: cannot prepare it ({os_cause(exc)})") from None
@@ -200,9 +209,11 @@ class OutputFolder:
         except (OSError, ValueError):
             return {}
 
-    def commit(self, names: list[str]) -> list[Path]:
+    def commit(self, names: list[str], keep_others: bool = False) -> list[Path]:
         """Move the staged files `names` into the folder (summary.json last), replacing
-        twinlift's own old files; record what was written. Returns the final paths."""
+        twinlift's own old files; record what was written. keep_others: add to the folder
+        (e.g. view.html beside a run's results), keeping the other recorded files. Returns
+        the final paths."""
         final = self.final
         new = [n for n in names if n != SUMMARY] + ([SUMMARY] if SUMMARY in names else [])
         for n in new:
@@ -216,22 +227,27 @@ class OutputFolder:
                 if target.is_dir():
                     raise OutputError(f"{self.what} {self.given}: a folder named {n} is in the way; "
                                       "rename it or choose another --out")
-                if target.exists() and (old.get(n) is None or _sha(target) != old[n]):
+                if target.exists() and (old.get(n) is None or file_sha256(target) != old[n]):
                     raise OutputError(f"{self.what} {self.given}: {n} exists and is not a file twinlift wrote "
                                       "(or it changed since); move it away or choose another --out")
             # the old summary goes first: from here until the new one is in, the folder
             # does not look complete
-            self._remove_if_ours(final / SUMMARY, old.get(SUMMARY))
-            for n, digest in old.items():
-                if n not in new:
-                    self._remove_if_ours(final / n, digest)
-            record = {n: _sha(self.stage / n) for n in new}
+            if not keep_others:
+                self._remove_if_ours(final / SUMMARY, old.get(SUMMARY))
+                for n, digest in old.items():
+                    if n not in new:
+                        self._remove_if_ours(final / n, digest)
+            record = {n: file_sha256(self.stage / n) for n in new}
+            if keep_others:
+                record = {**{n: d for n, d in old.items() if (final / n).is_file()}, **record}
             for n in new:
                 os.replace(self.stage / n, final / n)
                 self.committed.append(n)
             tmp = self.stage / RECORD
             tmp.write_text(json.dumps({"files": record, "written_by": _owner()}, indent=1))
             os.replace(tmp, final / RECORD)
+        except OutputError:
+            raise
         except OSError as exc:
             raise OutputError(f"{self.what} {self.given}: cannot move the results in ({os_cause(exc)})") from None
         return [final / n for n in new]
@@ -240,7 +256,7 @@ class OutputFolder:
         if digest is None or not path.is_file():
             return
         try:
-            if _sha(path) == digest:
+            if file_sha256(path) == digest:
                 path.unlink()
         except OSError:
             pass

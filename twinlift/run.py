@@ -116,10 +116,11 @@ class Run:
         return plots.paper_figures(series, title=Path(self.mission.source).stem, stopped=self.stopped_text())
 
     def write_files(self, out, formats=("csv", "parquet"), figures: bool = True, figure_format: str = "png",
-                    dpi: int = 110, written=()) -> list[str]:
+                    dpi: int = 110, written=(), view: bool = False) -> list[str]:
         """Write the run's files into the staging folder of `out` (twinlift.outdir.OutputFolder);
-        `written`: files already there (e.g. the CSV streamed while flying). Returns the names;
-        summary.json last. Figures that fail to write are left out (and named in the summary)."""
+        `written`: files already there (e.g. the CSV streamed while flying); view: the replay
+        page view.html too. Returns the names; summary.json last. Figures that fail to write
+        are left out (and named in the summary)."""
         from .errors import OutputError
         names = list(written)
         if "csv" in formats and "timeseries.csv" not in names:
@@ -140,6 +141,9 @@ class Run:
                 names += plots.save(self.figures(), out.stage, figure_format, dpi)
             except OutputError as exc:
                 figure_error = exc
+        if view:
+            self.view(out.path("view.html"))
+            names.append("view.html")
         self.summary["files"] = names + ["summary.json"]
         if figure_error is not None:
             self.summary["figures_failed"] = str(figure_error)
@@ -150,7 +154,7 @@ class Run:
         return names
 
     def save(self, folder, formats=None, figures=None, figure_format=None, dpi=None,
-             overwrite: bool = False) -> list[Path]:
+             overwrite: bool = False, view: bool = False) -> list[Path]:
         """Write the run's files into folder (defaults: the mission's output section).
 
         The folder is written as a transaction (twinlift.outdir): an existing non-empty
@@ -160,9 +164,19 @@ class Run:
         formats = tuple(formats if formats is not None else o.formats)
         with OutputFolder(folder, overwrite=overwrite) as out:
             names = self.write_files(out, formats, o.figures if figures is None else figures,
-                                     figure_format or o.figure_format, dpi or o.dpi)
+                                     figure_format or o.figure_format, dpi or o.dpi, view=view)
             paths = out.commit(names)
         err = getattr(self, "_figure_error", None)
         if err is not None:
             raise err
         return paths
+
+    def view(self, path=None):
+        """The replay page of this run (twinlift.view, docs/view.md): one self-contained
+        HTML file that works offline. path: write it there and return the Path; None:
+        return the page's HTML text."""
+        from . import view
+        data = view.build(self.series, self.summary, cfg=self.mission.config, title=Path(self.mission.source).stem)
+        if path is None:
+            return view.page_html(data)
+        return view.write_html(data, path)

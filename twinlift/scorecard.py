@@ -413,10 +413,10 @@ def _score(card, setup, flight, s) -> None:  # noqa: C901 - one claim after the 
 def half_life(t, e, t0: float) -> float:
     """ln 2 / the decay rate of the peaks of |e| after t0 (s), from a least-squares line
     through the logarithms of the peaks; inf if they do not decay, nan with fewer than
-    three peaks above 1e-3."""
+    three peaks above 0.05 ft (engineering choice: a swing under an inch is no swing)."""
     k = t > t0
     t, e = t[k], np.abs(e[k])
-    peaks = [i for i in range(1, len(e) - 1) if e[i] >= e[i - 1] and e[i] > e[i + 1] and e[i] > 1e-3]
+    peaks = [i for i in range(1, len(e) - 1) if e[i] >= e[i - 1] and e[i] > e[i + 1] and e[i] > 0.05]
     if len(peaks) < 3:
         return float("nan")
     slope = np.polyfit(t[peaks], np.log(e[peaks]), 1)[0]
@@ -474,6 +474,19 @@ def text(card: dict) -> str:
         for k, v in card["checks"].items():
             val = "-" if v["value"] is None else f"{v['value']:.3g} {v['unit']}"
             lines.append(f"  {tag[v['status']]:11s} {k:28s} {val:>14s}  limit {v['limit']} ({v['reason']})")
+    if card.get("paper_claims"):
+        lines.append(verdict(card))
     if card.get("stopped"):
         lines.append(f"  stopped: {card['stopped']['cause']} at t = {card['stopped']['time_s']:.3f} s")
     return "\n".join(lines)
+
+
+def verdict(card: dict) -> str:
+    """One line: how many of the paper's claims hold, fail, were not reached."""
+    st = [v["status"] for v in card["paper_claims"].values() if v["status"] != NOT_APPLICABLE]
+    names = {k: [n for n, v in card["paper_claims"].items() if v["status"] == k] for k in (FAILS, NOT_REACHED)}
+    parts = [f"{st.count(HOLDS)} of {len(st)} of the paper's claims hold"]
+    for k in (FAILS, NOT_REACHED):
+        if names[k]:
+            parts.append(f"{len(names[k])} {'fail' if k == FAILS else 'not reached'} ({', '.join(names[k])})")
+    return "; ".join(parts)

@@ -23,9 +23,17 @@ import numpy as np
 def _manifest_names() -> dict:
     """The name lists of generated/manifest.json (read without checking the files'
     hashes; twinlift.artifacts checks them before any generated function is used)."""
-    path = resources.files("twinlift.generated").joinpath("manifest.json")
-    data = json.loads(path.read_text())
-    return {k: tuple(data[k]) for k in ("x1_names", "x2_names", "output_names", "param_names", "w_names")}
+    from .errors import InstallationError
+    try:
+        path = resources.files("twinlift.generated").joinpath("manifest.json")
+        data = json.loads(path.read_text())
+        return {k: tuple(data[k]) for k in ("x1_names", "x2_names", "output_names", "param_names", "w_names")}
+    except (OSError, ModuleNotFoundError) as exc:
+        raise InstallationError(f"generated/manifest.json cannot be read ({type(exc).__name__}): "
+                                "run `make generate` (or reinstall twinlift)") from None
+    except (ValueError, KeyError, TypeError) as exc:
+        raise InstallationError(f"generated/manifest.json is not a twinlift manifest ({exc}): "
+                                "run `make generate`") from None
 
 
 _M = _manifest_names()

@@ -32,7 +32,6 @@ Both evaluate the same step function, so their results agree to rounding.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import time
 from dataclasses import dataclass

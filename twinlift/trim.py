@@ -90,8 +90,6 @@ class TwinTrim:
         """Cable inclinations (deg from vertical) and how far the load trails the
         helicopters (ft, horizontal, from the midpoint of their hooks)."""
         x1 = self.x[:signals.NX1]
-        pts = np.array(model.fn("points")(x1, mb_params.vector(mb_params.defaults()))) if False else None
-        del pts
         r = {n: self.x[signals.body_position(n)] for n in (1, 2, 3, 4)}
         R = [np.array(m) for m in system.body_rotations(ca.DM(x1))]
         return {"load_horizontal_offset_ft": float(np.hypot(*(r[4][:2] - 0.5 * (r[1][:2] + r[2][:2])))),
@@ -456,6 +454,25 @@ class Settled:
     max_rate: float        # largest |x2| at the end (ft/s, rad/s)
     max_du_deg: float      # largest control change over the last chunk (deg)
     history: dict          # t, attitudes (deg) and controls (deg) per chunk
+
+
+def settle_control_vector():
+    """The settle method's control vector, as a function of the trim: Table 3 with integral
+    action on x4 - xbar, y4 - ybar (K_I 0.005) and the headings (K_P 0.25, K_I 0.01), so the
+    rest state has no steady error (engineering choice: the smallest gains that settle the
+    h = 3.6 ft case of Table 2 within 1500 s)."""
+    from . import controller, mission
+
+    KP = np.array(controller.TABLE3["K_P"], float)
+    KD = np.array(controller.TABLE3["K_D"], float)
+    KI = np.array(controller.TABLE3["K_I"], float)
+    KI[6:8] = 0.005
+    KP[[10, 13]] = 0.25
+    KI[[10, 13]] = 0.01
+
+    def make(tr):
+        return mission.control_vector(tr, {"K_P": KP, "K_D": KD, "K_I": KI})
+    return make
 
 
 def settle(plant: system.Plant, mb: dict, rho: float, start: TwinTrim, ctrl_vector_fn,

@@ -32,9 +32,13 @@ def main(argv=None) -> int:
     try:
         artifacts.manifest()
         text = (artifacts.generated_dir() / "equations.tex").read_text()
-    except (artifacts.ArtifactError, OSError) as exc:
+    except artifacts.ArtifactError as exc:
         print(f"twinlift-equations: {exc}", file=sys.stderr)
-        return 1
+        return exc.exit_code
+    except OSError as exc:   # equations.tex missing beside a valid manifest: an installation fault
+        print(f"twinlift-equations: {artifacts.generated_dir() / 'equations.tex'}: cannot read it "
+              f"({exc.strerror or exc}); reinstall twinlift or run `make generate`", file=sys.stderr)
+        return 6
     if args.all:
         sys.stdout.write(text)
         return 0

@@ -31,6 +31,8 @@ def _parser():
     ap.add_argument("--overwrite", action="store_true",
                     help="replace twinlift's files in an existing output folder (never other files)")
     ap.add_argument("--no-figures", action="store_true", help="skip the figures")
+    ap.add_argument("--view", action="store_true",
+                    help="also write view.html, the 3-D replay page (twinlift-view; docs/view.md)")
     ap.add_argument("--figure-format", choices=("png", "pdf", "svg"), help="figure file format (default png)")
     ap.add_argument("--dpi", type=int, help="figure resolution (dots per inch, default 110)")
     ap.add_argument("--path", choices=("fused", "steps"), default="fused",
@@ -88,7 +90,8 @@ def _run(args) -> int:
                     raise
                 run.summary["wall_time_s"]["total"] = time.perf_counter() - t_start
                 names = run.write_files(out, o.formats, o.figures and not args.no_figures,
-                                        args.figure_format or o.figure_format, args.dpi or o.dpi, written)
+                                        args.figure_format or o.figure_format, args.dpi or o.dpi, written,
+                                        view=args.view)
                 out.commit(names)
         except Interrupted as exc:
             raise Interrupted(f"{exc} before flying (in the trim or set-up); nothing written, the output "
@@ -106,6 +109,10 @@ def _run(args) -> int:
     if fig_err is not None:
         common._say(f"twinlift-sim: {fig_err}; the other results are in {where}")
         return fig_err.exit_code
+    if sig.reason:  # a signal while the (complete) results were being written: they were finished
+        common._say(f"twinlift-sim: {sig.reason} after the flight; the results were completed and are in "
+                    f"{where} (summary.json: complete = true)")
+        return sig.code
     common._say(f"twinlift-sim: results in {where}")
     return 0
 

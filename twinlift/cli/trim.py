@@ -25,7 +25,6 @@ Exit status: 0 trimmed; 2 usage error (bad option, unknown parameter, non-numeri
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
@@ -56,7 +55,8 @@ def build_parser() -> argparse.ArgumentParser:
                              "e.g. --set rho=0.0020 --set weight=18000")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     parser.add_argument("--ignore-limits", action="store_true",
-                        help="accept a trim whose blade angles lie beyond the paper's Table 2 limits")
+                        help="report a trim whose blade angles lie beyond the limits (Table 2, or the mission's) "
+                             "instead of exit 3")
     parser.add_argument("--wind-kt", type=float, default=0.0, metavar="W",
                         help="steady wind speed, knots (with --single)")
     parser.add_argument("--wind-from-deg", type=float, default=0.0, metavar="CHI",
@@ -206,7 +206,7 @@ def run_mission(args) -> int:
 
     mission = Mission.from_yaml(args.mission, args.sets)
     artifacts.manifest()
-    result = mission.trim()
+    result = mission.trim(enforce_limits=not args.ignore_limits)
     d = result.as_dict()
     print(json_text(d, indent=None).strip() if args.json else
           format_twin_table(d, args.mission, mission.parameters, mission.config.system.cables, mission.limits))

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import functools
 import math
-import re
 from typing import Annotated, Literal, Optional
 
 from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, field_validator, model_validator
@@ -379,7 +378,7 @@ class SwingDamping(_Strict):
     spreader bar, is fed back against the formation's commanded acceleration (xbar'',
     ybar'') with gains along_per_s and across_per_s (1/s; default gain_per_s for both).
     gain_per_s 0.5: engineering choice from a measured sweep (docs/controller.md): the
-    swing's half-life after a 100-ft move falls from 24-74 s to 14-26 s; gains above about
+    swing's half-life after a 100-ft move falls from 37-74 s to 17-28 s; gains above about
     0.8 excite a faster mode."""
 
     enabled: Flag = False

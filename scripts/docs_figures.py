@@ -1,0 +1,217 @@
+"""The figures quoted in README.md and docs/, made by the code (issue 18).
+
+The documents carry generated blocks between two markers:
+
+    <!-- figures:NAME -->
+    ... (written by this script; do not edit by hand)
+    <!-- /figures:NAME -->
+
+``--write`` flies the missions, trims the system and rewrites every block (and
+docs/figures.json, the numbers behind them); ``--check`` does the same into memory and
+exits 1, naming the file and block, if any block differs from what the code gives now
+(`make check-docs`, run by CI). Numbers are printed at the precision the text quotes, so
+rounding noise between machines does not show.
+
+    python scripts/docs_figures.py --write
+    python scripts/docs_figures.py --check
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from twinlift import Mission, references, scorecard  # noqa: E402
+from twinlift.examples import path as example  # noqa: E402
+
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+BLOCK = re.compile(r"(<!-- figures:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /figures:(?P=name) -->)", re.S)
+
+
+def _g(v, unit="", digits=3):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    if abs(v) >= 1000:
+        text = f"{v:,.0f}"
+    else:
+        text = f"{v:.{digits}g}"
+    return f"{text} {unit}".strip()
+
+
+def _runs():
+    """name -> Run of the missions the documents quote (figures off, nothing written)."""
+    off = ["output.figures=false"]
+    plan = {
+        "paper": ("paper_mission.yaml", []),
+        "paper_hold": ("paper_mission_hold.yaml", []),
+        "lateral_turns": ("lateral_turns.yaml", []),
+        "lateral_fast": ("lateral_turns.yaml", ["mission.segments[1].duration_s=45"]),
+        "route_square": ("route_square.yaml", []),
+        "route_square_undamped": ("route_square.yaml", ["mission.swing_damping.enabled=false"]),
+        "hover_turn": ("hover_turn.yaml", []),
+        "heavy_load": ("heavy_load.yaml", []),
+        "mass_minus30": ("paper_mission.yaml", ["m4=514.21", "mission.controller_model_parameters={m4: 734.59}",
+                                                "mission.heading={policy: blended}"]),
+        "mass_plus30": ("paper_mission.yaml", ["m4=954.97", "mission.controller_model_parameters={m4: 734.59}",
+                                               "mission.heading={policy: blended}"]),
+        "crosswind": ("paper_mission_crosswind.yaml", []),
+        "turbulence": ("hover_turbulence.yaml", []),
+        "gust": ("hover_gust.yaml", []),
+    }
+    out = {}
+    for name, (f, sets) in plan.items():
+        print(f"flying {name} ...", file=sys.stderr)
+        out[name] = Mission.from_yaml(example(f), [*off, *sets]).run()
+    return out
+
+
+def scorecard_block(runs) -> tuple[str, dict]:
+    card = runs["paper"].summary
+    hold = runs["paper_hold"].summary
+    rows = ["| the paper's claim | twinlift (112 s) | limit (why) | |", "|---|---|---|---|"]
+    for k, v in card["paper_claims"].items():
+        if v["status"] == scorecard.NOT_APPLICABLE:
+            continue
+        rows.append(f"| {k} | {_g(v['value'], v['unit'])} | {v['limit']} ({v['reason']}) | {v['status']} |")
+    v = hold["paper_claims"]["lateral_deviation_vanishes"]
+    rows.append(f"| lateral_deviation_vanishes, with a 30-s hold (paper_mission_hold.yaml) | "
+                f"{_g(v['value'], v['unit'])} | {v['limit']} | {v['status']} |")
+    rows += ["", "| the project's own check | twinlift (112 s) | limit (why) | |", "|---|---|---|---|"]
+    for k, v in card["checks"].items():
+        rows.append(f"| {k} | {_g(v['value'], v['unit'])} | {v['limit']} ({v['reason']}) | {v['status']} |")
+    rows += ["", f"112 s: {scorecard.verdict(card)}. With the hold (142 s): {scorecard.verdict(hold)}."]
+    nums = {k: v["value"] for k, v in card["paper_claims"].items()}
+    nums.update({f"check.{k}": v["value"] for k, v in card["checks"].items()})
+    return "\n".join(rows) + "\n", nums
+
+
+def trim_block() -> tuple[str, dict]:
+    """Table 2: the paper's trims at h = 0 and 3.6 ft beside twinlift's (helicopter 1)."""
+    t2 = references.table2()
+    keys = ("phi", "theta", "theta0", "B1s", "A1s", "theta0TR")
+    rows = ["| h (ft) | | phi | theta | theta0 | B1s | A1s | theta0TR (deg) | T1, T3 (lb) |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    nums = {}
+    for h in sorted(t2):
+        tr = Mission.from_yaml(example("paper_mission.yaml"), [f"h1={h}", f"h2={h}", "output.figures=false"]).trim()
+        d = tr.helicopter(0)
+        vals = {k: float(d[f"{k}_deg"]) for k in keys}
+        nums[f"h{h:g}"] = {**vals, "T_lb": [float(v) for v in tr.T]}
+        paper = t2[h]
+        rows.append(f"| {h:g} | twinlift | " + " | ".join(f"{vals[k]:.2f}" for k in keys)
+                    + f" | {tr.T[0]:,.1f}, {tr.T[2]:,.1f} |")
+        rows.append(f"| {h:g} | paper | " + " | ".join(f"{paper[k + '_deg']:g}" for k in keys) + " | |")
+    return "\n".join(rows) + "\n", nums
+
+
+def beyond_block(runs) -> tuple[str, dict]:
+    """The missions beyond the paper's: how each ends, and the figures of issue 13."""
+    what = {
+        "paper_hold": "the paper's mission + 30-s hold",
+        "lateral_turns": "lateral 1000 ft in 80 s, turning into the path",
+        "lateral_fast": "the same in 45 s",
+        "route_square": "1000-ft square route at 15 kt, swing damping on",
+        "route_square_undamped": "the same, swing damping off",
+        "hover_turn": "hover turn of the formation, 90 deg in 40 s",
+        "heavy_load": "paper's mission, m4 = 900 slug",
+        "mass_minus30": "plant's load 30 % lighter than the controller's",
+        "mass_plus30": "plant's load 30 % heavier than the controller's",
+        "crosswind": "paper's mission in a 15-kt crosswind",
+        "turbulence": "hover, 10-kt wind, moderate Dryden turbulence",
+        "gust": "hover, 15-ft/s 1-cosine side gust",
+    }
+    rows = ["| mission | ends | final error | peak abs(T1 - T2) | peak sideslip > 15 kt | peak heading change "
+            "| peak power (heli 1) | swing half-life x / y |", "|---|---|---|---|---|---|---|---|"]
+    nums = {}
+    for name, label in what.items():
+        r = runs[name]
+        m = r.summary["metrics"]
+        if r.complete:
+            ends = "complete"
+        else:
+            st = r.summary["stopped"]
+            ends = f"stopped at {st['time_s']:.1f} s ({st['kind']})"
+        nums[name] = {"complete": r.complete, **{k: m.get(k) for k in (
+            "final_position_error_ft", "T1_minus_T2_peak_lb", "sideslip_peak_deg_1", "heading_change_peak_deg_1",
+            "power_peak_hp_1", "swing_half_life_s_x", "swing_half_life_s_y")}}
+        rows.append(f"| {label} | {ends} | {_g(m.get('final_position_error_ft'), 'ft', 2)} | "
+                    f"{_g(m.get('T1_minus_T2_peak_lb'), 'lb')} | {_g(m.get('sideslip_peak_deg_1'), 'deg', 2)} | "
+                    f"{_g(m.get('heading_change_peak_deg_1'), 'deg', 2)} | {_g(m.get('power_peak_hp_1'), 'hp')} | "
+                    f"{_g(m.get('swing_half_life_s_x'), '', 2)} / {_g(m.get('swing_half_life_s_y'), 's', 2)} |")
+        if not r.complete:
+            rows_stop = r.summary["stopped"]["cause"]
+            nums[name]["stop"] = rows_stop
+    return "\n".join(rows) + "\n", nums
+
+
+def stops_block(runs) -> tuple[str, dict]:
+    """The stop messages of the missions that stop, verbatim."""
+    lines, nums = [], {}
+    for name in ("heavy_load", "mass_plus30", "turbulence", "gust", "crosswind"):
+        r = runs[name]
+        if not r.complete:
+            lines.append(f"- `{name}`: {r.summary['stopped']['cause']} (t = {r.summary['stopped']['time_s']:.2f} s)")
+            nums[name] = r.summary["stopped"]["cause"]
+    return ("\n".join(lines) + "\n") if lines else "- (every mission completes)\n", nums
+
+
+def blocks() -> tuple[dict, dict]:
+    runs = _runs()
+    out, nums = {}, {}
+    for name, fn in (("scorecard", lambda: scorecard_block(runs)), ("trim", trim_block),
+                     ("beyond", lambda: beyond_block(runs)), ("stops", lambda: stops_block(runs))):
+        out[name], nums[name] = fn()
+    return out, nums
+
+
+def render(text: str, made: dict) -> tuple[str, list]:
+    unknown = []
+
+    def sub(m):
+        name = m["name"]
+        if name not in made:
+            unknown.append(name)
+            return m.group(0)
+        return m.group(1) + made[name] + m.group(4)
+    return BLOCK.sub(sub, text), unknown
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    g = ap.add_mutually_exclusive_group(required=True)
+    g.add_argument("--write", action="store_true", help="rewrite the blocks and docs/figures.json")
+    g.add_argument("--check", action="store_true", help="exit 1 if a block differs from the code's figures")
+    a = ap.parse_args(argv)
+    made, nums = blocks()
+    bad = []
+    for f in DOCS:
+        text = f.read_text()
+        new, unknown = render(text, made)
+        for u in unknown:
+            bad.append(f"{f.relative_to(ROOT)}: block '{u}' is not made by scripts/docs_figures.py")
+        if new != text:
+            if a.write:
+                f.write_text(new)
+                print(f"wrote {f.relative_to(ROOT)}")
+            else:
+                names = [m["name"] for m in BLOCK.finditer(text) if m.group(0) not in new]
+                bad.append(f"{f.relative_to(ROOT)}: figures differ from the code's in block(s) "
+                           f"{', '.join(names)} (run make docs-figures)")
+    fig = ROOT / "docs" / "figures.json"
+    fig_text = json.dumps(nums, indent=1, default=float, sort_keys=True) + "\n"
+    if a.write:
+        fig.write_text(fig_text)
+    for line in bad:
+        print(line, file=sys.stderr)
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
