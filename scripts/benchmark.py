@@ -223,9 +223,10 @@ def _rename(f, name):
 
 
 def section_recipe(args, R):
-    print("\n5. Compile recipe: -O1 (default) against -O3, both -march=native -ffp-contract=off")
+    print("\n5. Compile recipe: -O1 (default) against -O0 and -O3, all -march=native -ffp-contract=off")
     out = {}
-    for label, flags in (("-O1", "-O1 -march=native -ffp-contract=off"),
+    for label, flags in (("-O0", "-O0 -march=native -ffp-contract=off"),
+                         ("-O1", "-O1 -march=native -ffp-contract=off"),
                          ("-O3", "-O3 -march=native -ffp-contract=off")):
         with tempfile.TemporaryDirectory() as cache:
             env = {"TWINLIFT_CACHE": cache, "TWINLIFT_CFLAGS": flags}

@@ -28,7 +28,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from twinlift import Mission, references, scorecard  # noqa: E402
+from twinlift import Mission, references, scorecard, signals  # noqa: E402
+from twinlift.results import finite  # noqa: E402
 from twinlift.examples import path as example  # noqa: E402
 
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
@@ -111,6 +112,39 @@ def trim_block() -> tuple[str, dict]:
     return "\n".join(rows) + "\n", nums
 
 
+def wind_trim_block() -> tuple[str, dict]:
+    """The trim in steady air (issue 12): still air, the 15-kt crosswind of
+    examples/paper_mission_crosswind.yaml, a 20-kt headwind and 20 kt of forward flight in
+    still air (the Galilean pair): tilt, controls, tensions, where the load hangs."""
+    cases = {
+        "still air (Eq. 59)": ("paper_mission.yaml", []),
+        "15-kt crosswind (from +y), hover": ("paper_mission_crosswind.yaml", []),
+        "20-kt headwind (from +x), hover": ("paper_mission.yaml", ["atmosphere.wind={speed_kt: 20, from_deg: 0}"]),
+        "20 kt forward (+x), still air": ("paper_mission.yaml", ["trim.airspeed_kt=20"]),
+    }
+    rows = ["| trim | phi1, theta1 (deg) | tilt 1 (deg) | theta0_1, theta0TR_1 (deg) | T1, T3 (lb) "
+            "| load's horizontal shift, against the helicopters' mid-point, from still air (ft) | residual |",
+            "|---|---|---|---|---|---|---|"]
+    nums = {}
+    ref = None
+    for name, (f, sets) in cases.items():
+        tr = Mission.from_yaml(example(f), ["output.figures=false", *sets]).trim()
+        d = tr.helicopter(0)
+        g = tr.geometry()
+        r = {n: tr.x[signals.body_position(n)] for n in (1, 2, 4)}
+        off = r[4][:2] - 0.5 * (r[1][:2] + r[2][:2])
+        ref = off if ref is None else ref
+        off = off - ref
+        nums[name] = {"phi_deg": float(d["phi_deg"]), "theta_deg": float(d["theta_deg"]),
+                      "tilt_deg": g["helicopter_tilt_deg"][0], "theta0_deg": float(d["theta0_deg"]),
+                      "theta0TR_deg": float(d["theta0TR_deg"]), "T_lb": [float(v) for v in tr.T],
+                      "load_offset_xy_ft": [float(v) for v in off], "residual": float(tr.residual)}
+        rows.append(f"| {name} | {d['phi_deg']:.2f}, {d['theta_deg']:.2f} | {g['helicopter_tilt_deg'][0]:.2f} "
+                    f"| {d['theta0_deg']:.2f}, {d['theta0TR_deg']:.2f} | {tr.T[0]:,.0f}, {tr.T[2]:,.0f} "
+                    f"| {'-' if name.startswith('still') else f'x {off[0]:+.2f}, y {off[1]:+.2f}'} | {'< 1e-8' if tr.residual < 1e-8 else f'{tr.residual:.1e}'} |")
+    return "\n".join(rows) + "\n", nums
+
+
 def beyond_block(runs) -> tuple[str, dict]:
     """The missions beyond the paper's: how each ends, and the figures of issue 13."""
     what = {
@@ -166,6 +200,7 @@ def blocks() -> tuple[dict, dict]:
     runs = _runs()
     out, nums = {}, {}
     for name, fn in (("scorecard", lambda: scorecard_block(runs)), ("trim", trim_block),
+                     ("wind_trim", wind_trim_block),
                      ("beyond", lambda: beyond_block(runs)), ("stops", lambda: stops_block(runs))):
         out[name], nums[name] = fn()
     return out, nums
@@ -205,7 +240,9 @@ def main(argv=None) -> int:
                 bad.append(f"{f.relative_to(ROOT)}: figures differ from the code's in block(s) "
                            f"{', '.join(names)} (run make docs-figures)")
     fig = ROOT / "docs" / "figures.json"
-    fig_text = json.dumps(nums, indent=1, default=float, sort_keys=True) + "\n"
+    # strict JSON (NaN, inf -> null), like every JSON file twinlift writes
+    fig_text = json.dumps(finite(nums), indent=1, sort_keys=True,
+                          allow_nan=False) + "\n"
     if a.write:
         fig.write_text(fig_text)
     for line in bad:

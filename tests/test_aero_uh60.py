@@ -356,20 +356,24 @@ def test_fuselage_regression_branches_join():
             assert np.allclose(jump, 0.0, atol=0.02)  # ft^2, ft^3
 
 
-@pytest.mark.parametrize("alpha,psi,index,genhel", [
-    (0.0, 10.0, 2, 23.0),     # Y/q at psi = 10 deg (GenHel table 23 ft^2)
-    (0.0, 10.0, 5, 180.0),    # N/q at 10 deg
-    (0.0, 90.0, 5, -420.0),   # N/q at 90 deg
-    (0.0, 20.0, 3, -75.0),    # l/q at 20 deg
-    (10.0, 0.0, 1, 20.0),     # L/q at alpha = 10 deg
-    (90.0, 0.0, 0, 150.0),    # D/q at alpha = 90 deg
-    (-90.0, 0.0, 0, 150.0),
-    (-10.0, 0.0, 4, -380.0),  # M/q at alpha = -10 deg
+# rel: the tolerance of each case. GenHel's tables are quoted to two or three figures
+# (uh60-model.md 4.4), and TM-85890's regressions are a fit to other data: the fit meets the
+# tables within 3 % (measured 0.0-2.9 %) except the side force at 10 deg, 11 % high
+# (25.5 against 23 ft^2; the regression's side-force slope is TM-85890's, kept).
+@pytest.mark.parametrize("alpha,psi,index,genhel,rel", [
+    (0.0, 10.0, 2, 23.0, 0.12),     # Y/q at psi = 10 deg (GenHel table 23 ft^2)
+    (0.0, 10.0, 5, 180.0, 0.03),    # N/q at 10 deg
+    (0.0, 90.0, 5, -420.0, 0.03),   # N/q at 90 deg
+    (0.0, 20.0, 3, -75.0, 0.03),    # l/q at 20 deg
+    (10.0, 0.0, 1, 20.0, 0.03),     # L/q at alpha = 10 deg
+    (90.0, 0.0, 0, 150.0, 0.03),    # D/q at alpha = 90 deg
+    (-90.0, 0.0, 0, 150.0, 0.03),
+    (-10.0, 0.0, 4, -380.0, 0.03),  # M/q at alpha = -10 deg
 ])
-def test_fuselage_regressions_near_genhel_tables(alpha, psi, index, genhel):
+def test_fuselage_regressions_near_genhel_tables(alpha, psi, index, genhel, rel):
     """TM-85890 regressions vs GenHel's fuselage tables (values quoted in uh60-model.md 4.4)."""
     val = float(fuselage.coefficients(alpha * DEG, psi * DEG, P)[index])
-    assert val == pytest.approx(genhel, rel=0.12)
+    assert val == pytest.approx(genhel, rel=rel)
 
 
 def test_surface_coefficients_appendix_e():

@@ -78,7 +78,7 @@ def test_interrupt_mid_flight_keeps_complete_files(tmp_path, sig, code, name, gr
     csv = results.read_csv(tmp_path / "out" / "timeseries.csv")
     n = csv["t"].size
     assert 0 < n < 3000 / summary["mission"]["time_step_s"]          # stopped early ...
-    assert n == summary["steps"]                                      # ... every row flown is there
+    assert n == summary["steps"] + 1      # ... a row per step flown, and the state it stopped in
     assert np.allclose(np.diff(csv["t"]), summary["mission"]["time_step_s"])
     assert np.all(np.isfinite(csv["x4"]))
     text = (tmp_path / "out" / "timeseries.csv").read_text()
@@ -103,8 +103,12 @@ def test_ctrl_c_during_compilation(tmp_path):
     assert err == ("twinlift-sim: interrupted by SIGINT before flying (in the trim or set-up); "
                    "nothing written, the output folder is as it was\n")
     assert not (tmp_path / "out").exists()
-    leftovers = [p for p in cache.rglob("*")] if cache.exists() else []
-    assert not [p for p in leftovers if not p.name.endswith((".so", ".so.json"))], leftovers  # no half-built files
+    # no half-built files: what is in the cache is complete, each entry beside its record
+    # (the serialized functions built before the compile, a library if one finished)
+    leftovers = sorted(p.name for p in cache.rglob("*")) if cache.exists() else []
+    assert not [n for n in leftovers if n.startswith(".")], leftovers
+    entries = [n for n in leftovers if not n.endswith(".json")]
+    assert all(n.endswith((".so", ".casadi")) and f"{n}.json" in leftovers for n in entries), leftovers
 
 
 @pytest.mark.parametrize("code,name", [(130, "SIGINT"), (143, "SIGTERM")])
@@ -163,3 +167,50 @@ def test_existing_results_need_overwrite(tmp_path, monkeypatch, capsys):
     assert (tmp_path / "out" / "summary.json").read_text() == first
     assert sim.main(["m.yaml", "--out", "out", "--quiet", "--overwrite"]) == 0
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["complete"] is True
+
+
+def test_signal_after_the_flight_is_reported(tmp_path, monkeypatch, capsys):
+    """SIGTERM (a real signal, in-process) while the finished results are being written:
+    the files are completed, the run says so in one line and exits 143, not 0."""
+    from twinlift import outdir
+    commit = outdir.OutputFolder.commit
+
+    def commit_after_a_signal(self, *a, **k):
+        os.kill(os.getpid(), signal.SIGTERM)
+        return commit(self, *a, **k)
+    monkeypatch.setattr(outdir.OutputFolder, "commit", commit_after_a_signal)
+    monkeypatch.chdir(tmp_path)
+    Path("m.yaml").write_text("mission:\n  end_time_s: 1\n  segments: []\noutput:\n  figures: false\n")
+    assert sim.main(["m.yaml", "--out", "out"]) == 143
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err == ("twinlift-sim: interrupted by SIGTERM after the flight; the results were completed and are in "
+                   "out (summary.json: complete = true)")
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["complete"] is True
+
+
+def test_an_interrupt_swallowed_during_set_up_still_stops_the_run(tmp_path, monkeypatch, capsys):
+    """CasADi's argument conversion catches exceptions raised inside it, so a Ctrl-C while the
+    step's graph is built can be swallowed (seen in about one cold compile in three). The run
+    must still stop before flying, at the next checkpoint of the compile or at the latest
+    before the flight, with the same one line and exit 130."""
+    from twinlift import compiled
+    calls = []
+
+    def prepare(self, *a, **k):
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5)
+        except BaseException:   # what the conversion code does with it
+            pass
+        calls.append("swallowed")
+        compiled.checkpoint()   # the compile's next step
+        calls.append("not stopped")
+        raise AssertionError("the swallowed interrupt was not raised again")
+    monkeypatch.setattr(mission.Mission, "prepare", prepare)
+    monkeypatch.chdir(tmp_path)
+    Path("m.yaml").write_text("mission:\n  end_time_s: 1\n")
+    assert sim.main(["m.yaml", "--out", "out"]) == 130
+    assert calls == ["swallowed"]
+    assert capsys.readouterr().err.endswith("interrupted by SIGINT before flying (in the trim or set-up); "
+                                            "nothing written, the output folder is as it was\n")
+    assert compiled.checkpoint is compiled._no_checkpoint      # the hook is put back

@@ -421,3 +421,38 @@ def test_swing_half_life_on_the_nonlinear_plant_brackets_the_mode(lins):
     e = (s["x4"] - (s["x1"] + s["x2"]) / 2).to_numpy()
     h = half_life(t, e - e[-1], 46.0)
     assert 20 < h < 100, h
+
+
+def test_swing_damping_option_damps_the_slow_swing_in_the_linear_model(mission, lins):
+    """mission.swing_damping (sign chosen on the nonlinear runs, docs/controller.md section 8)
+    moves the outer loop's slow swing (-0.0121 +- 0.379i, half-life 57 s) to the left: with
+    the default gains no oscillatory root below 1.5 rad/s decays slower than in 15 s (issue
+    13's target), and the closed loop stays stable. A second formulation of the sweep's
+    finding."""
+    from twinlift import linear
+
+    def slow(lin):
+        e = lin.eigenvalues()
+        return e[(e.imag > 0.05) & (e.imag < 1.5)]
+
+    assert slow(lins["outer"]).real.max() > -0.02          # the paper's loop: lightly damped
+    damped = linear.linearize(mission.with_overrides({"mission.swing_damping": {"enabled": True}}), loop="outer")
+    e = damped.eigenvalues()
+    assert e.real.max() < 1e-6
+    half_lives = math.log(2) / -slow(damped).real
+    assert half_lives.max() < 15.0, half_lives
+
+
+@pytest.mark.slow
+def test_frozen_rotor_design_step_map_has_spectral_radius_1_49(mission):
+    """docs/controller.md section 1: with the flapping frozen in the design model the
+    inversion chases its own last step; the linearized step map at the trim has spectral
+    radius 1.49 (so it diverges within a second), while the default quasi-steady design's
+    has none outside the unit circle (the neutral roots sit on it)."""
+    from twinlift import linear
+    frozen = linear.linearize_step(mission.with_overrides({"mission.controller_rotor": "frozen"}).prepare())
+    rho = np.abs(frozen.eigenvalues()).max()
+    assert rho == pytest.approx(1.49, abs=0.005)
+    assert rho ** 80 > 1e10                      # one second of steps
+    default = linear.linearize_step(mission.prepare())
+    assert np.abs(default.eigenvalues()).max() < 1.0 + 1e-6

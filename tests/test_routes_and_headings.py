@@ -141,7 +141,8 @@ def test_square_route_with_swing_damping(square):
 
 def test_swing_damping_shortens_the_swing():
     """After a 100-ft move along y, the load's swing relative to the helicopters decays
-    faster with the damping on than off (half-life from the swing's peaks)."""
+    faster with the damping on than off, halving in under 15 s on both axes (half-life from
+    the swing's peaks)."""
     base = ["mission.end_time_s=120", "output.figures=false", "mission.heading={policy: blended}",
             f"{SEG}=[{{channel: height, start_s: 0, duration_s: 6, target_ft: 25}}, "
             "{channel: ybar, start_s: 6, duration_s: 40, target_ft: 100}]"]
@@ -149,7 +150,7 @@ def test_swing_damping_shortens_the_swing():
     on = Mission.from_yaml(EX / "paper_mission.yaml", [*base, "mission.swing_damping={enabled: true}"]
                            ).run().summary["metrics"]
     assert on["swing_half_life_s_y"] < 0.5 * off["swing_half_life_s_y"]
-    assert on["swing_half_life_s_y"] < 20.0
+    assert on["swing_half_life_s_x"] < 15.0 and on["swing_half_life_s_y"] < 15.0   # issue 13's target
 
 
 @pytest.mark.parametrize("factor", [0.7, 1.3])

@@ -124,3 +124,37 @@ def test_the_text_of_an_incomplete_run_says_not_reached(paper_run):
     data = paper_run.flight.data[: int(np.searchsorted(t, 20.0))].copy()
     text = scorecard.text(_card(paper_run, data, complete=False))
     assert "not reached" in text and " ok " not in text
+
+
+@pytest.mark.parametrize("lam", [0.02, 0.1])
+def test_half_life_of_a_damped_oscillation_is_ln2_over_the_decay_rate(lam):
+    """Analytic: e = A exp(-lam t) cos(w t) halves every ln 2 / lam (from its peaks)."""
+    from twinlift.scorecard import half_life
+    t = np.arange(0.0, 120.0, 0.0125)
+    e = 2.0 * np.exp(-lam * t) * np.cos(0.45 * t)
+    assert half_life(t, e, 0.0) == pytest.approx(np.log(2) / lam, rel=0.01)
+
+
+def test_half_life_without_oscillation_growth_and_no_swing():
+    """A swing that dies out without oscillating: the time to fall below half of its
+    largest value (exactly ln 2 / lam for exp(-lam t)); growth: inf; under 0.05 ft: nan."""
+    from twinlift.scorecard import half_life
+    t = np.arange(0.0, 60.0, 0.0125)
+    assert half_life(t, np.exp(-0.2 * t), 0.0) == pytest.approx(np.log(2) / 0.2, abs=0.0125)
+    assert half_life(t, 0.1 * np.exp(0.05 * t) * np.cos(t), 0.0) == float("inf")
+    assert np.isnan(half_life(t, 0.04 * np.cos(t), 0.0))
+
+
+def test_lateral_deviation_vanishes_holds_after_the_hold_and_fails_when_broken():
+    """The one claim the 112-s mission cannot judge: with the 30-s hold
+    (examples/paper_mission_hold.yaml) the cross-track error ends below 1 ft and the claim
+    holds; a load doctored 2 ft sideways at the end makes it fail."""
+    from conftest import EX
+    from twinlift import Mission
+    run = Mission.from_yaml(EX / "paper_mission_hold.yaml", ["output.figures=false"]).run()
+    card = _card(run)
+    assert _status(card, "lateral_deviation_vanishes") == HOLDS
+    assert card["paper_claims"]["lateral_deviation_vanishes"]["value"] < 1.0
+    broken = _card(run, _doctor(run, lambda c, d, t: d.__setitem__((slice(-80, None), c("y4")),
+                                                                    d[-80:, c("y4")] + 2.0)))
+    assert _status(broken, "lateral_deviation_vanishes") == FAILS

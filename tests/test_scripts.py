@@ -58,12 +58,12 @@ def test_benchmark_model_quick(tmp_path):
 
 
 def test_swing_damping_one_pair(tmp_path):
-    """One gain pair of the sweep behind docs/controller.md section 8: the damped swing's
+    """One case of the sweep behind docs/controller.md section 8: the damped swing's
     half-life is printed for moves along x and y, and both flights complete."""
     text = _run([ROOT / "scripts" / "swing_damping.py", "0.5,0.5"], tmp_path)
     rows = [ln.split() for ln in text.splitlines() if ln.strip().startswith("0.50")]
     assert len(rows) == 2 and all(r[-1] == "True" for r in rows), text
-    assert all(0.0 < float(r[3]) < 74.0 for r in rows)   # a half-life inside the hold
+    assert all(0.0 < float(r[4]) < 74.0 for r in rows)   # a half-life inside the hold
 
 
 def test_view_screenshots_quick(tmp_path):
@@ -90,3 +90,13 @@ def test_lqr_example_quick(tmp_path):
     # flown on the nonlinear plant it stays near the commanded path (it ends within the
     # paper's own controller's final error: the integrators are what the paper lacks)
     assert d["lqr"]["final xbar error (ft)"] < d["paper"]["final xbar error (ft)"]
+
+
+def test_swing_damping_linear_mode(tmp_path):
+    """--linear: the paper's slow swing (-0.0121 +- 0.379i, docs/modes.md) is the first root
+    printed for 0,0, and the default pair leaves the loop stable."""
+    text = _run([ROOT / "scripts" / "swing_damping.py", "--linear", "0,0", "0.5,0.5"], tmp_path)
+    rows = [ln for ln in text.splitlines() if ln.strip()[:1].isdigit()]
+    first_root = rows[0].split("(")[0].split()[-1]
+    assert first_root == "-0.0121+0.379i", rows[0]
+    assert float(rows[1].split()[3]) < 1e-6

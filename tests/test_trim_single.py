@@ -39,8 +39,10 @@ def test_hover_trim_matches_tm85890_table4(sweep):
     assert r.theta_deg == pytest.approx(th, abs=0.5)
     assert r.phi_deg == pytest.approx(ph, abs=0.5)
     assert r.delta_c_in == pytest.approx(dc, abs=0.5)
+    # the sticks: measured 0.19 (longitudinal), 0.01 (lateral), 0.05 in (pedal) from the
+    # table; 0.3 in, half the collective's tolerance, catches any real change of the model
     for got, ref in ((r.delta_e_in, de), (r.delta_a_in, da), (r.delta_p_in, dp)):
-        assert got == pytest.approx(ref, abs=1.0)
+        assert got == pytest.approx(ref, abs=0.3)
     # with the pitch bias actuator the longitudinal stick is closer to the table than without
     assert abs(r.delta_e_in - de) < abs(r.delta_e_in_nopba - de)
 

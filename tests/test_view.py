@@ -284,8 +284,14 @@ def test_gif(paper_folder, tmp_path):
     assert not list(tmp_path.glob(".*tmp*"))
 
 
-@pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="ffmpeg not installed (Debian: apt-get install ffmpeg)")
 def test_mp4(failed_mid, tmp_path):
+    """The MP4 export (ffmpeg): skipped where ffmpeg is missing, unless TWINLIFT_REQUIRE_FFMPEG=1
+    (.ci/run installs it and sets that)."""
+    if shutil.which("ffmpeg") is None:
+        why = "ffmpeg not installed (Debian: apt-get install ffmpeg)"
+        if os.environ.get("TWINLIFT_REQUIRE_FFMPEG") == "1":
+            pytest.fail(f"{why} (TWINLIFT_REQUIRE_FFMPEG=1 requires the MP4 test)")
+        pytest.skip(why)
     out = tmp_path / "fly.mp4"
     assert cli.main([str(failed_mid), "--mp4", str(out), "--speed", "30", "--fps", "2", "--dpi", "50"]) == 0
     assert out.read_bytes()[4:8] == b"ftyp"

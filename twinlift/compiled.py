@@ -52,6 +52,17 @@ from .errors import InstallationError
 
 LOG_NOTICE = logging.getLogger("twinlift")
 
+
+
+def _no_checkpoint() -> None:
+    return None
+
+
+#: called between the steps of a build: the command line's Signals.check, which raises an
+#: interrupt whose exception CasADi swallowed while the graph was built (its argument
+#: conversion catches exceptions raised inside it), so a Ctrl-C does not wait for the compile
+checkpoint: Callable[[], None] = _no_checkpoint
+
 #: optimisation flags (TWINLIFT_CFLAGS overrides them); PORTABLE_OPT is the fallback
 DEFAULT_OPT = ("-O1", "-march=native", "-ffp-contract=off")
 PORTABLE_OPT = ("-O1", "-ffp-contract=off")
@@ -295,6 +306,7 @@ class _Jobs:
     def wait(self, limit: int | None = None) -> None:
         """Wait until at most `limit` processes run (None: all finished); a failure raises."""
         while self.running and (limit is None or len(self.running) > limit):
+            checkpoint()
             p, cmd = self.running[0]
             _, err = p.communicate()  # an interrupt here leaves p in self.running, for end()
             self.running.pop(0)
@@ -393,8 +405,10 @@ def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand:
 
             def writer(part):
                 def write():
+                    checkpoint()
                     f = part() if callable(part) and not isinstance(part, ca.Function) else part
                     f = prepared(f) if expand else f
+                    checkpoint()
                     part_fns.append(f)
                     return _codegen(f, tmp, f.name())
                 return write
@@ -452,6 +466,7 @@ def compile_cached(name: str, recipe_key: str, build, flags=None):
         LOG.hits.append((name, time.perf_counter() - t0))
         return f
     built = build()
+    checkpoint()
     try:
         _build(built, name, cc, flags, lib, key)
     except (OSError, subprocess.CalledProcessError) as exc:

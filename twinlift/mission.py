@@ -290,7 +290,8 @@ def preflight_warnings(setup) -> list[str]:
 
 def named_gains(cfg: config.MissionFile) -> dict:
     """K_P, K_D, K_I (Eq. 58, 14 each in the order of Eq. 50): the mission's, or Table 3
-    (with the heading stiffness of mission.heading on psi1, psi2 under the blended policy)."""
+    (with the heading stiffness of mission.heading on psi1, psi2 under the blended policy,
+    and the load-offset stiffness of mission.swing_damping on outputs 7 and 8 while it is on)."""
     g = cfg.mission.gains
     out = {k: np.array(getattr(g, k) if getattr(g, k) is not None else controller.TABLE3[k], float)
            for k in ("K_P", "K_D", "K_I")}
@@ -299,6 +300,9 @@ def named_gains(cfg: config.MissionFile) -> dict:
         for k, val in (("K_P", h.K_P), ("K_I", h.K_I)):
             if getattr(g, k) is None:
                 out[k][list(signals.HEADINGS)] = val
+    sw = cfg.mission.swing_damping
+    if sw.enabled and g.K_P is None:
+        out["K_P"][list(signals.LOAD_OFFSETS)] = sw.offset_K_P_per_s2
     return out
 
 

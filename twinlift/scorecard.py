@@ -411,16 +411,24 @@ def _score(card, setup, flight, s) -> None:  # noqa: C901 - one claim after the 
 
 
 def half_life(t, e, t0: float) -> float:
-    """ln 2 / the decay rate of the peaks of |e| after t0 (s), from a least-squares line
-    through the logarithms of the peaks; inf if they do not decay, nan with fewer than
-    three peaks above 0.05 ft (engineering choice: a swing under an inch is no swing)."""
-    k = t > t0
-    t, e = t[k], np.abs(e[k])
+    """ln 2 / the decay rate of |e| after t0 (s): a least-squares line through the
+    logarithms of the peaks of |e| above 0.05 ft; with fewer than three such peaks (a swing
+    that dies out within a period or two), the time from the largest |e| after t0 until |e|
+    stays below half of it. inf if it does not decay, nan if |e| never exceeds 0.05 ft after
+    t0 (engineering choice: a swing under an inch is no swing, and smaller peaks are mostly
+    the ripple of faster modes, which would bias the fit)."""
+    k = np.asarray(t) > t0
+    t, e = np.asarray(t, float)[k], np.abs(np.asarray(e, float)[k])
     peaks = [i for i in range(1, len(e) - 1) if e[i] >= e[i - 1] and e[i] > e[i + 1] and e[i] > 0.05]
-    if len(peaks) < 3:
+    if len(peaks) >= 3:
+        slope = np.polyfit(t[peaks], np.log(e[peaks]), 1)[0]
+        return float(-np.log(2) / slope) if slope < 0 else float("inf")
+    if len(e) == 0 or e.max() <= 0.05:
         return float("nan")
-    slope = np.polyfit(t[peaks], np.log(e[peaks]), 1)[0]
-    return float(-np.log(2) / slope) if slope < 0 else float("inf")
+    i = int(np.argmax(e))
+    above = np.nonzero(e[i:] > 0.5 * e[i])[0]
+    j = i + int(above[-1]) + 1         # the first sample after which |e| stays below half
+    return float(t[j] - t[i]) if j < len(e) else float("inf")
 
 
 def _disturbance_metrics(met, s, setup) -> None:

@@ -146,6 +146,8 @@ STICK_NAMES = ("delta_c", "delta_e", "delta_a", "delta_p")  # cockpit, in (Eq. 4
 OUTPUTS = _M["output_names"]
 NY = len(OUTPUTS)
 HEADINGS = tuple(index(OUTPUTS, "psi1", "psi2"))
+#: outputs 7 and 8 of Eq. 50: the load's offset from the helicopters' mid-point
+LOAD_OFFSETS = tuple(index(OUTPUTS, "x4_minus_xbar", "y4_minus_ybar"))
 OUTPUT_ANGLES = tuple(index(OUTPUTS, "phi1", "theta1", "psi1", "phi2", "theta2", "psi2"))
 
 #: command channels of a mission (segments): xbar, ybar (ft), the load height (ft, up)

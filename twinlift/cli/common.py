@@ -48,22 +48,31 @@ class Signals:
     def __init__(self):
         self.reason = None
         self.code = 0
+        self.pending = None   # the signal whose Interrupted was raised before flying()
         self._old = {}
 
     def __enter__(self):
+        from .. import compiled
+        self._checkpoint = compiled.checkpoint
+        compiled.checkpoint = self.check
         if threading.current_thread() is threading.main_thread():
             for sig in (signal.SIGINT, signal.SIGTERM):
                 self._old[sig] = signal.getsignal(sig)
                 signal.signal(sig, self._raise)
         return self
 
-    @staticmethod
-    def _raise(signum, frame):
+    def _raise(self, signum, frame):
         name = "SIGTERM" if signum == signal.SIGTERM else "SIGINT"
+        self.pending = name
         raise Interrupted(f"interrupted by {name}", name)
 
     def flying(self) -> None:
-        """From now on an interrupt stops the flight at the next chunk and keeps what was flown."""
+        """From now on an interrupt stops the flight at the next chunk and keeps what was flown.
+
+        A signal that came during the set-up but whose exception did not arrive here (CasADi
+        turns an exception raised inside its own calls into a RuntimeError, which a fallback
+        may take for a failure of its own) is raised now: the run stops before flying."""
+        self.check()
         if not self._old:
             return
 
@@ -73,10 +82,18 @@ class Signals:
         for sig in self._old:
             signal.signal(sig, flag)
 
+    def check(self) -> None:
+        """Raise the Interrupted of a signal whose exception was swallowed (see flying());
+        the compile calls it between its steps (compiled.checkpoint)."""
+        if self.pending and not self.reason:
+            raise Interrupted(f"interrupted by {self.pending}", self.pending)
+
     def stop(self):
         return self.reason
 
     def __exit__(self, *exc):
+        from .. import compiled
+        compiled.checkpoint = self._checkpoint
         for sig, h in self._old.items():
             signal.signal(sig, h if h is not None else signal.SIG_DFL)
 

@@ -377,14 +377,19 @@ class SwingDamping(_Strict):
     relative to the helicopters, d/dt (x4 - xbar, y4 - ybar), resolved along and across the
     spreader bar, is fed back against the formation's commanded acceleration (xbar'',
     ybar'') with gains along_per_s and across_per_s (1/s; default gain_per_s for both).
-    gain_per_s 0.5: engineering choice from a measured sweep (docs/controller.md): the
-    swing's half-life after a 100-ft move falls from 37-74 s to 17-28 s; gains above about
-    0.8 excite a faster mode."""
+    While it is on, the stiffness of the load's offset, K_P of outputs 7 and 8 of Eq. 50
+    (x4 - xbar, y4 - ybar; Table 3: 0.25 1/s^2), becomes offset_K_P_per_s2, unless
+    mission.gains.K_P is given. Defaults 0.5 and 0.5: engineering choices from the outer
+    loop linearized at the hover trim and the nonlinear runs (docs/controller.md section 8):
+    the rate feedback alone cannot bring the swing's half-life below 14 s, with the offset
+    stiffness doubled it falls to about 7 s; across-bar rates of 0.8 /s or more destabilize
+    a 0.6 rad/s mode."""
 
     enabled: Flag = False
     gain_per_s: Number = Field(0.5, ge=0.0, le=5.0)
     along_per_s: Optional[Number] = Field(None, ge=0.0, le=5.0)
     across_per_s: Optional[Number] = Field(None, ge=0.0, le=5.0)
+    offset_K_P_per_s2: Number = Field(0.5, ge=0.0, le=5.0)
 
     def gains(self) -> tuple[float, float]:
         """(along, across) in 1/s; (0, 0) when disabled."""
