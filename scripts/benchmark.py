@@ -156,7 +156,7 @@ def section_cold(args, R):
                                         "--quiet"], env={"TWINLIFT_CACHE": cache})
             warm.append(dt)
     with tempfile.TemporaryDirectory() as cache:
-        parts = worker("prepare", 1, "[]", env={"TWINLIFT_CACHE": cache})
+        parts = worker("prepare", 8, "[]", env={"TWINLIFT_CACHE": cache})
     line("twinlift-sim examples/paper_mission.yaml, empty cache", s(best(cold)))
     line("the same again, the cache now warm", s(best(warm)))
     line("of the cold run: trim + compile (Mission.prepare)", s(parts["prepare_s"]))

@@ -180,8 +180,7 @@ def beyond_block(runs) -> tuple[str, dict]:
                     f"{_g(m.get('heading_change_peak_deg_1'), 'deg', 2)} | {_g(m.get('power_peak_hp_1'), 'hp')} | "
                     f"{_g(m.get('swing_half_life_s_x'), '', 2)} / {_g(m.get('swing_half_life_s_y'), 's', 2)} |")
         if not r.complete:
-            rows_stop = r.summary["stopped"]["cause"]
-            nums[name]["stop"] = rows_stop
+            nums[name]["stop"] = r.summary["stopped"]["cause"]
     return "\n".join(rows) + "\n", nums
 
 

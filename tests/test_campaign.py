@@ -246,18 +246,22 @@ def test_overwrite_removes_only_what_a_campaign_wrote(tmp_path):
     refused, and a figure-like file campaign.json does not list stays."""
     out = tmp_path / "mine"
     out.mkdir()
-    for n in (journal.RUNS, journal.SUMMARY, "fig_histograms.png"):
+    mine = [journal.RUNS, journal.SUMMARY, "fig_histograms.png", ".summary.txt.tmp-12345"]
+    for n in mine:
         (out / n).write_text("the user's")
     with pytest.raises(ConfigError, match="holds no twinlift campaign"):
         journal.CampaignFolder(out, overwrite=True).__enter__()
-    assert sorted(p.name for p in out.iterdir()) == sorted([journal.RUNS, journal.SUMMARY, "fig_histograms.png"])
+    assert sorted(p.name for p in out.iterdir()) == sorted(mine)      # nothing removed, no lock left
+    (out / ".summary.txt.tmp-12345").unlink()
     # a campaign's folder: the listed figure goes, the user's look-alike stays
     (out / journal.JOURNAL).write_text("")
     (out / journal.META).write_text('{"files": ["runs.parquet", "fig_histograms.png"]}')
     (out / "fig_mine.png").write_text("the user's")
+    (out / ".runs.parquet.tmp-999999").write_text("a killed campaign's")   # its temporary file goes
+    (out / ".notes.tmp-1").write_text("the user's")                         # a look-alike stays
     with journal.CampaignFolder(out, overwrite=True):
         pass
-    assert sorted(p.name for p in out.iterdir() if p.name != journal.LOCK) == ["fig_mine.png"]
+    assert sorted(p.name for p in out.iterdir() if p.name != journal.LOCK) == [".notes.tmp-1", "fig_mine.png"]
 
 
 def test_report_of_synthetic_rows():
@@ -531,8 +535,12 @@ def test_throughput_benchmark_flies_every_sample_and_reports_its_ratios():
     from twinlift.campaign import benchmark_throughput
     lines = []
     r = benchmark_throughput(PAPER, samples=8, line=lambda *a: lines.append(a))
-    assert r["workers"][1]["complete"] == 8 and r["workers"][2]["complete"] == 8
-    assert 0 < r["pct_of_ideal"] < 200 and r["speedup"] > 0, lines
+    w1, w2 = r["workers"][1], r["workers"][2]
+    assert w1["complete"] == 8 and w2["complete"] == 8
+    for w in (w1, w2):   # each rate is the samples over the execution time
+        assert w["samples_per_min"] == pytest.approx(8 * 60.0 / w["execution_s"])
+    assert r["speedup"] == pytest.approx(w2["samples_per_min"] / w1["samples_per_min"])
+    assert r["pct_of_ideal"] == pytest.approx(100.0 * w2["samples_per_min"] / r["ideal_per_min"]), lines
     assert lines
 
 

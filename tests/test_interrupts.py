@@ -214,3 +214,23 @@ def test_an_interrupt_swallowed_during_set_up_still_stops_the_run(tmp_path, monk
     assert capsys.readouterr().err.endswith("interrupted by SIGINT before flying (in the trim or set-up); "
                                             "nothing written, the output folder is as it was\n")
     assert compiled.checkpoint is compiled._no_checkpoint      # the hook is put back
+    assert not (tmp_path / "out").exists()
+
+
+def test_an_interrupt_swallowed_for_good_stops_the_run_before_flying(tmp_path, monkeypatch, capsys):
+    """The same, with no checkpoint after the swallowed signal (the set-up returns normally):
+    the run stops at flying(), nothing is written."""
+    def prepare(self, *a, **k):
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5)
+        except BaseException:
+            pass
+        return orig(self, *a, **k)
+    orig = mission.Mission.prepare
+    monkeypatch.setattr(mission.Mission, "prepare", prepare)
+    monkeypatch.chdir(tmp_path)
+    Path("m.yaml").write_text("mission:\n  end_time_s: 1\n  segments: []\n")
+    assert sim.main(["m.yaml", "--out", "out"]) == 143
+    assert "interrupted by SIGTERM before flying" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

@@ -453,6 +453,5 @@ def test_frozen_rotor_design_step_map_has_spectral_radius_1_49(mission):
     frozen = linear.linearize_step(mission.with_overrides({"mission.controller_rotor": "frozen"}).prepare())
     rho = np.abs(frozen.eigenvalues()).max()
     assert rho == pytest.approx(1.49, abs=0.005)
-    assert rho ** 80 > 1e10                      # one second of steps
     default = linear.linearize_step(mission.prepare())
     assert np.abs(default.eigenvalues()).max() < 1.0 + 1e-6

@@ -94,8 +94,8 @@ def test_lqr_example_quick(tmp_path):
 
 def test_swing_damping_linear_mode(tmp_path):
     """--linear: the paper's slow swing (-0.0121 +- 0.379i, docs/modes.md) is the first root
-    printed for 0,0, and the default pair leaves the loop stable."""
-    text = _run([ROOT / "scripts" / "swing_damping.py", "--linear", "0,0", "0.5,0.5"], tmp_path)
+    printed for 0,0, and the default (0.5, 0.5, offset 0.5) leaves the loop stable."""
+    text = _run([ROOT / "scripts" / "swing_damping.py", "--linear", "0,0", "0.5,0.5,0.5"], tmp_path)
     rows = [ln for ln in text.splitlines() if ln.strip()[:1].isdigit()]
     first_root = rows[0].split("(")[0].split()[-1]
     assert first_root == "-0.0121+0.379i", rows[0]

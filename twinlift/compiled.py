@@ -497,17 +497,20 @@ def cached_function(name: str, recipe_key: str, build) -> ca.Function:
         except RuntimeError:
             pass
     f = build()
+    tmp = path.with_name(f".{path.name}.{os.getpid()}")
+    rec_tmp = path.with_name(f".{path.name}.{os.getpid()}.json")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}")
         f.save(str(tmp))
         record = {"name": name, "key": key, "size": tmp.stat().st_size, "sha256": _file_sha(tmp)}
-        rec_tmp = path.with_name(f".{path.name}.{os.getpid()}.json")
         rec_tmp.write_text(json.dumps(record))
         os.replace(tmp, path)
         os.replace(rec_tmp, _record_path(path))
     except OSError:
         pass  # a cache that cannot be written: the function is used as built
+    finally:  # an interrupt (or a failure) leaves no temporary file; a lone entry is rebuilt
+        tmp.unlink(missing_ok=True)
+        rec_tmp.unlink(missing_ok=True)
     return f
 
 

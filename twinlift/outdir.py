@@ -28,6 +28,7 @@ import fcntl
 import hashlib
 import json
 import os
+import re
 import shutil
 import time
 from pathlib import Path
@@ -55,6 +56,12 @@ def _start_time(pid: int) -> str | None:
             return fh.read().rsplit(")", 1)[1].split()[19]
     except (OSError, IndexError):
         return None
+
+
+def _result_name(name: str) -> bool:
+    """True for the names twinlift gives the files of a results folder."""
+    return name in ("timeseries.csv", "timeseries.parquet", "trim.json", "summary.json", "view.html") or (
+        name.startswith("fig") and name.endswith((".png", ".pdf", ".svg")))
 
 
 def _alive(owner: dict) -> bool:
@@ -184,15 +191,16 @@ class OutputFolder:
                 owner = json.loads((d / ".owner.json").read_text())
             except (OSError, ValueError):
                 continue  # not one of ours: leave it
+            if not isinstance(owner, dict) or not isinstance(owner.get("pid"), int):
+                continue  # an .owner.json twinlift did not write
             if not _alive(owner):
                 shutil.rmtree(d, ignore_errors=True)
         if self.final.is_dir():  # hidden partial files of an older twinlift's killed run
             for f in self.final.glob(".*.partial-*"):
-                try:
-                    pid = int(f.name.rsplit("-", 1)[1].split(".")[0])
-                except (ValueError, IndexError):
-                    continue
-                if not _alive({"pid": pid}) and f.is_file():
+                m = re.fullmatch(r"\.(?P<name>[^/]+)\.partial-(?P<pid>\d+)", f.name)
+                if m is None or not _result_name(m["name"]):
+                    continue  # not a name twinlift gives its files: leave it
+                if not _alive({"pid": int(m["pid"])}) and f.is_file():
                     f.unlink(missing_ok=True)
 
     # ------------------------------------------------------------ writing
@@ -240,12 +248,17 @@ class OutputFolder:
             record = {n: file_sha256(self.stage / n) for n in new}
             if keep_others:
                 record = {**{n: d for n, d in old.items() if (final / n).is_file()}, **record}
-            for n in new:
-                os.replace(self.stage / n, final / n)
-                self.committed.append(n)
+            # the record before the summary: a folder whose summary is in has its record too
+            # (a failure writing the record leaves no summary of this run)
             tmp = self.stage / RECORD
             tmp.write_text(json.dumps({"files": record, "written_by": _owner()}, indent=1))
-            os.replace(tmp, final / RECORD)
+            for n in new:
+                if n == SUMMARY:
+                    os.replace(tmp, final / RECORD)
+                os.replace(self.stage / n, final / n)
+                self.committed.append(n)
+            if tmp.exists():
+                os.replace(tmp, final / RECORD)
         except OutputError:
             raise
         except OSError as exc:

@@ -466,9 +466,9 @@ def settle_control_vector():
     KP = np.array(controller.TABLE3["K_P"], float)
     KD = np.array(controller.TABLE3["K_D"], float)
     KI = np.array(controller.TABLE3["K_I"], float)
-    KI[6:8] = 0.005
-    KP[[10, 13]] = 0.25
-    KI[[10, 13]] = 0.01
+    KI[list(signals.LOAD_OFFSETS)] = 0.005
+    KP[list(signals.HEADINGS)] = 0.25
+    KI[list(signals.HEADINGS)] = 0.01
 
     def make(tr):
         return mission.control_vector(tr, {"K_P": KP, "K_D": KD, "K_I": KI})

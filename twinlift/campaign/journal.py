@@ -21,6 +21,7 @@ import errno
 import fcntl
 import json
 import os
+import re
 import time
 from pathlib import Path
 
@@ -84,28 +85,37 @@ class CampaignFolder:
         p = self.path
         if p.exists() and not p.is_dir():
             raise ConfigError(f"{self.what} {self.given}: exists and is not a folder")
-        try:
-            p.mkdir(parents=True, exist_ok=True)
-            created = not (p / LOCK).exists()
-            fd = os.open(p / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
-        except OSError as exc:
-            raise OutputError(f"{self.what} {self.given}: cannot use it ({os_cause(exc)})") from None
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as exc:
+        for _ in range(3):
+            try:
+                p.mkdir(parents=True, exist_ok=True)
+                created = not (p / LOCK).exists()
+                fd = os.open(p / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+            except OSError as exc:
+                raise OutputError(f"{self.what} {self.given}: cannot use it ({os_cause(exc)})") from None
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError as exc:
+                os.close(fd)
+                if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
+                    self._refuse()
+                raise OutputError(f"{self.what} {self.given}: cannot lock it ({os_cause(exc)})") from None
+            try:   # the lock file we hold is still the one at its name (not one a refused run removed)
+                if os.fstat(fd).st_ino == os.stat(p / LOCK).st_ino:
+                    break
+            except OSError:
+                pass
             os.close(fd)
-            if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
-                self._refuse()
-            raise OutputError(f"{self.what} {self.given}: cannot lock it ({os_cause(exc)})") from None
+        else:
+            raise OutputError(f"{self.what} {self.given}: cannot lock it (its lock file keeps changing)")
         os.ftruncate(fd, 0)
         os.write(fd, json.dumps(_owner()).encode())
         self._fd = fd
         try:
             self._check_contents()
         except BaseException:
-            self.__exit__(None, None, None)
-            if created:   # a refused folder keeps nothing of this attempt
+            if created:   # a refused folder keeps nothing of this attempt (removed while still held)
                 (p / LOCK).unlink(missing_ok=True)
+            self.__exit__(None, None, None)
             raise
         return self
 
@@ -120,10 +130,21 @@ class CampaignFolder:
         raise OutputError(f"{self.what} {self.given} is in use by {who}; wait for it to finish or choose another --out")
 
     def _check_contents(self) -> None:
-        for leftover in list(self.path.glob(".*.tmp-*")) + list(self.path.glob(f"{SERIES_DIR}/.*.tmp-*")):
-            leftover.unlink(missing_ok=True)  # of a killed campaign: the lock says none is running
-        others = sorted(x.name for x in self.path.iterdir() if x.name != LOCK)
         journal = self.path / JOURNAL
+        if journal.is_file():   # a campaign's folder: temporary files of a killed one (the lock
+            # says none is running), by the names write_atomic gives them, nothing else
+            for leftover in list(self.path.glob(".*.tmp-*")) + list(self.path.glob(f"{SERIES_DIR}/.*.tmp-*")):
+                m = re.fullmatch(r"\.(?P<name>.+)\.tmp-\d+", leftover.name)
+                if m is None or not leftover.is_file():
+                    continue
+                n = m["name"]
+                if leftover.parent == self.path / SERIES_DIR:
+                    ours = re.fullmatch(r"\d+\.parquet", n) is not None
+                else:
+                    ours = n in OWN_FILES or (n.startswith(FIGURE_PREFIX) and n.endswith(".png"))
+                if ours:
+                    leftover.unlink(missing_ok=True)
+        others = sorted(x.name for x in self.path.iterdir() if x.name != LOCK)
         if not others:
             return
         if self.resume:
@@ -157,7 +178,8 @@ class CampaignFolder:
             pass
         try:
             for n in OWN_FILES:
-                (self.path / n).unlink(missing_ok=True)
+                if n != JOURNAL:
+                    (self.path / n).unlink(missing_ok=True)
             for n in listed:
                 if isinstance(n, str) and n.startswith(FIGURE_PREFIX) and n.endswith(".png") and "/" not in n:
                     (self.path / n).unlink(missing_ok=True)
@@ -170,6 +192,7 @@ class CampaignFolder:
                     s.rmdir()
                 except OSError:
                     pass
+            (self.path / JOURNAL).unlink(missing_ok=True)   # last: a failure above leaves it a campaign's folder
         except OSError as exc:
             raise OutputError(f"{self.what} {self.given}: cannot remove the old campaign's files "
                               f"({os_cause(exc)})") from None

@@ -43,7 +43,9 @@ def _say(text: str) -> None:
 
 class Signals:
     """SIGINT/SIGTERM as exceptions (Interrupted) until flying() is called, then as a flag
-    that the flight checks between chunks (stop()); restore() puts the old handlers back."""
+    that the flight checks between chunks (stop()); leaving the block puts the old handlers
+    back. Only the first signal is raised: a second one while the first is being handled
+    (cleaning up the output folder, ending the compilers) is ignored."""
 
     def __init__(self):
         self.reason = None
@@ -62,6 +64,8 @@ class Signals:
         return self
 
     def _raise(self, signum, frame):
+        if self.pending:   # a second signal while the first one's exception is handled
+            return
         name = "SIGTERM" if signum == signal.SIGTERM else "SIGINT"
         self.pending = name
         raise Interrupted(f"interrupted by {name}", name)

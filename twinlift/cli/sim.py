@@ -96,6 +96,13 @@ def _run(args) -> int:
         except Interrupted as exc:
             raise Interrupted(f"{exc} before flying (in the trim or set-up); nothing written, the output "
                               f"folder is as it was", exc.signal_name) from None
+        except Exception:
+            if sig.pending and not sig.reason:
+                # the signal's exception was swallowed inside CasADi and came out as another
+                # error (a failed load, a failed Newton step): the signal is the cause
+                raise Interrupted(f"interrupted by {sig.pending} before flying (in the trim or set-up); "
+                                  "nothing written, the output folder is as it was", sig.pending) from None
+            raise
     where = out.given
     print(run.text())
     fig_err = getattr(run, "_figure_error", None)
