@@ -19,11 +19,11 @@ install: $(VENV)/.installed
 generate: install
 	PYTHONHASHSEED=0 $(PY) -m modeling.generate --out generated
 
-## The fast tests (a fresh machine: no TeX needed, empty compile cache; about 3 minutes).
+## The fast tests (a fresh machine: no TeX needed, empty compile cache; about 3 minutes, 1 more for the venv).
 test: install
 	$(PY) -m pytest -q -m "not slow"
 
-## Every test, the slow tier too (regeneration, step variants, signals, examples; about 12 minutes).
+## Every test, the slow tier too (regeneration, step variants, signals, examples, scripts; about 10 minutes).
 test-all: install
 	$(PY) -m pytest -q
 
