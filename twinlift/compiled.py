@@ -53,7 +53,6 @@ from .errors import InstallationError
 LOG_NOTICE = logging.getLogger("twinlift")
 
 
-
 def _no_checkpoint() -> None:
     return None
 
