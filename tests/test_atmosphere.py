@@ -224,7 +224,6 @@ def test_record_does_not_depend_on_its_span():
     np.testing.assert_array_equal(a(s), b(s))
 
 
-@pytest.mark.slow   # several seconds: in make test-all, so that make test stays under 4 min
 def test_reversed_time_part_is_the_same_process():
     # the backward half must have the forward half's statistics: variance sigma^2 and the
     # lag-one correlation across s = 0 (one forward and one backward step from x0) equal to the
@@ -297,7 +296,6 @@ def test_record_welch_psd():
         assert abs(med_a - 1.0) < 0.02
 
 
-@pytest.mark.slow   # several seconds: in make test-all, so that make test stays under 4 min
 def test_hover_in_wind_temporal_psd():
     # A reference point hovering at 50 ft in a steady wind W = 40 ft/s samples the frozen field at
     # s = W t, so the temporal PSD is Phi(omega/W)/W, i.e. G(f) = (2 pi / W) Phi(2 pi f / W) per Hz.

@@ -375,7 +375,6 @@ def test_cli_json_and_errors(capsys, tmp_path):
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
 
 
-@pytest.mark.slow   # several seconds: in make test-all, so that make test stays under 4 min
 def test_cli_table_and_figure(capsys, tmp_path):
     from twinlift.cli import modes as cli
     fig = tmp_path / "modes.png"
