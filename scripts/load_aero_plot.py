@@ -20,7 +20,6 @@ into docs/.
 from __future__ import annotations
 
 import argparse
-import tempfile
 from pathlib import Path
 
 import casadi as ca
@@ -32,6 +31,7 @@ import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from twinlift.aero import load  # noqa: E402
+from script_out import out_dir  # noqa: E402
 
 RHO = 0.0023769        # slug/ft^3, sea level
 IZZ4 = 39709.96        # slug ft^2, paper Table 1
@@ -133,11 +133,9 @@ VARIANTS = (({}, "default (x_cp0 = 3 ft, K_rate = 1)"), ({"K_rate": 0.0}, "x_cp0
 def figure_path(out, quick):
     """The figure's file: in --out (a name ending in .png: that file), else docs/figures
     (--quick: a new temporary folder; never docs/)."""
-    if out is None:
-        return (Path(tempfile.mkdtemp(prefix="twinlift-load-")) if quick else DOCS / "figures") / FIGURE
-    if quick and (out.resolve() == DOCS or DOCS in out.resolve().parents):
-        raise SystemExit(f"--quick writes nothing into docs/: choose another --out than {out}")
-    return out if out.suffix == ".png" else out / FIGURE
+    if out is not None and out.suffix == ".png":
+        return out_dir(out, quick, out, "")
+    return out_dir(out, quick, DOCS / "figures", "twinlift-load-") / FIGURE
 
 
 def main(argv=None):

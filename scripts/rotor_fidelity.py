@@ -28,7 +28,6 @@ import json
 import math
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -44,6 +43,7 @@ from twinlift.aero import frames as fr  # noqa: E402
 from twinlift.aero import main_rotor, tail_rotor, uh60  # noqa: E402
 from twinlift.errors import TrimError  # noqa: E402
 from twinlift.trim_single import trim_single, trim_wrench  # noqa: E402
+from script_out import out_dir  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -468,21 +468,13 @@ def plot_band(band, path):
 
 
 # ---------------------------------------------------------------------------------------- main
-def out_dir(out, quick):
-    if out is None:
-        return Path(tempfile.mkdtemp(prefix="twinlift-rotor-fidelity-")) if quick else FIG_DIR
-    if quick and (out.resolve() == DOCS or DOCS in out.resolve().parents):
-        raise SystemExit(f"--quick writes nothing into docs/: choose another --out than {out}")
-    return out
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer options, speeds and combinations")
     parser.add_argument("--out", type=Path, metavar="DIR",
                         help="folder of the tables and figures (default docs/figures/uh60; --quick: a temporary folder)")
     args = parser.parse_args(argv)
-    out = out_dir(args.out, args.quick)
+    out = out_dir(args.out, args.quick, FIG_DIR, "twinlift-rotor-fidelity-")
     out.mkdir(parents=True, exist_ok=True)
     options = [OPTIONS[i] for i in QUICK_OPTIONS] if args.quick else list(OPTIONS)
 

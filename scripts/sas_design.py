@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -33,6 +32,7 @@ import numpy as np  # noqa: E402
 from twinlift import linearize as lz  # noqa: E402
 from twinlift import sas_gains  # noqa: E402
 from twinlift.sas import GAIN_NAMES  # noqa: E402
+from script_out import out_dir  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -153,22 +153,13 @@ def plot(results, path):
     plt.close(fig)
 
 
-def out_dir(out, quick):
-    """The figure's folder: --out, else docs/figures (--quick: a new temporary folder; never docs/)."""
-    if out is None:
-        return Path(tempfile.mkdtemp(prefix="twinlift-sas-")) if quick else DOCS / "figures"
-    if quick and (out.resolve() == DOCS or DOCS in out.resolve().parents):
-        raise SystemExit(f"--quick writes nothing into docs/: choose another --out than {out}")
-    return out
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="the low-speed table at 0 and 40 kt only")
     ap.add_argument("--out", type=Path, metavar="DIR",
                     help="folder of the figure (default docs/figures; with --quick a temporary folder)")
     args = ap.parse_args(argv)
-    figure = out_dir(args.out, args.quick) / FIGURE
+    figure = out_dir(args.out, args.quick, DOCS / "figures", "twinlift-sas-") / FIGURE
     gains, authority = sas_gains.load_sas()
     targets = sas_gains.design_targets()
     cs = cases()

@@ -21,7 +21,6 @@ steady pitch bias actuator (TM-85890 Fig. 11); "no PBA" columns are without it.
 from __future__ import annotations
 
 import argparse
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -34,6 +33,7 @@ from twinlift import references  # noqa: E402
 from twinlift.aero import uh60  # noqa: E402
 from twinlift.cli.trim import parse_sets  # noqa: E402
 from twinlift.trim_single import trim_single, trim_wrench  # noqa: E402
+from script_out import out_dir  # noqa: E402
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 FIG_DIR = DOCS / "figures"
@@ -163,15 +163,6 @@ def plot_power(fine, path):
     plt.close(fig)
 
 
-def out_dir(out, quick):
-    """The figures' folder: --out, else docs/figures (--quick: a new temporary folder; never docs/)."""
-    if out is None:
-        return Path(tempfile.mkdtemp(prefix="twinlift-uh60-")) if quick else FIG_DIR
-    if quick and (out.resolve() == DOCS or DOCS in out.resolve().parents):
-        raise SystemExit(f"--quick writes nothing into docs/: choose another --out than {out}")
-    return out
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="sets",
@@ -180,7 +171,7 @@ def main(argv=None):
     parser.add_argument("--out", type=Path, metavar="DIR",
                         help="folder of the figures (default docs/figures; with --quick a temporary folder)")
     args = parser.parse_args(argv)
-    out = out_dir(args.out, args.quick)
+    out = out_dir(args.out, args.quick, FIG_DIR, "twinlift-uh60-")
     P = uh60.load_params(parse_sets(args.sets))
     results = {v: trim_single(v, P) for v in TABLE4}
     fine = {v: trim_single(v, P) for v in (QUICK_KT if args.quick else FINE_KT)}

@@ -27,6 +27,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from script_out import out_dir  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = "/usr/bin/chromium"
@@ -105,9 +106,7 @@ def main(argv=None) -> int:
                     help="folder of the screenshots (default docs/figures; with --quick a temporary folder)")
     args = ap.parse_args(argv)
     if args.quick:
-        if args.out is not None and (args.out.resolve() == DOCS or DOCS in args.out.resolve().parents):
-            raise SystemExit(f"--quick writes nothing into docs/: choose another --out than {args.out}")
-        out = work = args.out or Path(tempfile.mkdtemp(prefix="twinlift-view-"))
+        out = work = out_dir(args.out, True, DOCS / "figures", "twinlift-view-")
         shots = [("view_paper_mission", args.paper or fly(QUICK, work / "paper"), 4.0)]
     else:
         out = args.out or DOCS / "figures"
