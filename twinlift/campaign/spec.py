@@ -33,9 +33,9 @@ from __future__ import annotations
 import math
 from typing import Any, Literal, Optional
 
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
-from ..config.messages import At, format_error
+from ..config.messages import At, validate
 from ..config.schema import Int, Number, _Strict
 from ..config.yamlio import read_yaml, show
 from ..errors import ConfigError, suggest
@@ -202,12 +202,7 @@ def parse(data: Any, source: str) -> CampaignFile:
     if not isinstance(data, dict):
         raise ConfigError(f"{source}: expected a mapping at the top level (mission, samples, vary, grid, ...), "
                           f"got {type(data).__name__ if data is not None else 'an empty file'}")
-    try:
-        return CampaignFile.model_validate(data)
-    except ValidationError as err:
-        raise ConfigError(format_error(err, source, CampaignFile)) from None
-    except RecursionError:
-        raise ConfigError(f"{source}: nested too deeply") from None
+    return validate(CampaignFile, data, source)
 
 
 def load(path) -> tuple[CampaignFile, dict]:

@@ -11,11 +11,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from pydantic import ValidationError
-
 from ..errors import ConfigError
 from . import overrides as _ov
-from .messages import format_error
+from .messages import validate
 from .schema import (TOP_KEYS, Atmosphere, FlightPlan, Gust, MissionFile, Output, Segment, System, Trim,
                      Turbulence, Wind, merged_parameters)
 from .yamlio import read_yaml, yaml_value
@@ -34,12 +32,7 @@ def parse(data: Any, source: str, touched=()) -> MissionFile:
     if not isinstance(data, dict):
         raise ConfigError(f"{source}: expected a mapping at the top level ({', '.join(TOP_KEYS)}), "
                           f"got {type(data).__name__}")
-    try:
-        return MissionFile.model_validate(data)
-    except ValidationError as err:
-        raise ConfigError(format_error(err, source, MissionFile, touched)) from None
-    except RecursionError:
-        raise ConfigError(f"{source}: nested too deeply") from None
+    return validate(MissionFile, data, source, touched)
 
 
 def document(path) -> dict:

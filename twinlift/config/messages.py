@@ -13,7 +13,7 @@ from typing import Any, Literal, get_args, get_origin
 import annotated_types
 from pydantic import BaseModel, ValidationError
 
-from ..errors import suggest
+from ..errors import ConfigError, suggest
 from .yamlio import show
 
 
@@ -154,3 +154,15 @@ def show_item(item: str, limit: int = 80) -> str:
     from ..errors import one_line
     s = one_line(item)
     return s if len(s) <= limit else s[:limit - 3] + "..."
+
+
+def validate(model, data: dict, source: str, overrides=()):
+    """model.model_validate(data), or ConfigError with format_error's one line (a document
+    nested beyond Python's recursion limit: "nested too deeply"). The one validation path of
+    mission and campaign files."""
+    try:
+        return model.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(format_error(err, source, model, overrides)) from None
+    except RecursionError:
+        raise ConfigError(f"{source}: nested too deeply") from None
