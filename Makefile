@@ -19,13 +19,17 @@ install: $(VENV)/.installed
 generate: install
 	PYTHONHASHSEED=0 $(PY) -m modeling.generate --out generated
 
-## The fast tests (a fresh machine: no TeX needed, empty compile cache; about 3 minutes, 1 more for the venv).
-test: install
-	$(PY) -m pytest -q -m "not slow"
+## Tests run on every core (pytest-xdist; JOBS=1 for one process). Workers that need the same
+## compiled step at once compile it once (twinlift.compiled: the build's lock).
+JOBS ?= auto
 
-## Every test, the slow tier too (regeneration, step variants, signals, examples, scripts; about 10 minutes).
+## The fast tests (a fresh machine: no TeX needed, empty compile cache; see README for the time).
+test: install
+	$(PY) -m pytest -q -n $(JOBS) -m "not slow"
+
+## Every test, the slow tier too (regeneration, step variants, signals, examples, scripts).
 test-all: install
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(JOBS)
 
 ## Fly the paper's mission (trim, 112 s closed loop, results and figures in $(OUT)).
 mission: install

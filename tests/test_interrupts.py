@@ -107,7 +107,9 @@ def test_ctrl_c_during_compilation(tmp_path):
     # (the serialized functions built before the compile, a library if one finished)
     leftovers = sorted(p.name for p in cache.rglob("*")) if cache.exists() else []
     assert not [n for n in leftovers if n.startswith(".")], leftovers
-    entries = [n for n in leftovers if not n.endswith(".json")]
+    locks = [n for n in leftovers if n.endswith(".lock")]  # a build's advisory lock: empty
+    assert all((cache / n).stat().st_size == 0 for n in locks), locks
+    entries = [n for n in leftovers if not n.endswith((".json", ".lock"))]
     assert all(n.endswith((".so", ".casadi")) and f"{n}.json" in leftovers for n in entries), leftovers
 
 

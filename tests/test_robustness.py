@@ -16,9 +16,12 @@ import os
 import resource
 import signal
 import subprocess
+import sys
+import textwrap
 import time
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -223,6 +226,37 @@ def test_5_a_damaged_cache_entry_is_rebuilt_with_a_notice(tmp_path, monkeypatch,
     np.testing.assert_array_equal(np.array(g2([0.1, 0.2, 0.3])).ravel(), want)
     notes = [r.getMessage() for r in caplog.records if "is not usable" in r.getMessage()]
     assert len(notes) == 1 and "\n" not in notes[0] and "rebuilding it" in notes[0]
+
+
+@pytest.mark.skipif(compiled.compiler() is None, reason="needs a C compiler")
+def test_5_processes_needing_the_same_library_compile_it_once(tmp_path, monkeypatch):
+    """A second process that needs a library being built waits for the build's lock and then
+    loads it: it compiles nothing (test workers, campaign workers, two terminals)."""
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("TWINLIFT_CACHE", str(cache))
+    cc, flags = compiled.compiler(), compiled.default_flags()
+    lib, key = compiled.library_path("lock_probe", "probe", cc, flags)
+    child = textwrap.dedent("""
+        import json, casadi as ca
+        from twinlift import compiled
+        x = ca.SX.sym("x", 3)
+        g = compiled.compile_cached("lock_probe", "probe", lambda: ca.Function("lock_probe", [x], [ca.sin(x) * 2 + x[0]]))
+        print(json.dumps({"hits": len(compiled.LOG.hits), "misses": len(compiled.LOG.misses),
+                          "value": float(g([0.1, 0.2, 0.3])[1])}))
+    """)
+    env = dict(os.environ, TWINLIFT_CACHE=str(cache))
+    with compiled._build_lock(lib):
+        proc = subprocess.Popen([sys.executable, "-c", child], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True, env=env)
+        time.sleep(2.0)
+        assert proc.poll() is None, proc.communicate()   # it waits for the lock ...
+        f = _small_function()
+        compiled._build(ca.Function("lock_probe", f.sx_in(), f.call(f.sx_in())), "lock_probe", cc, flags, lib, key)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    rep = json.loads(out)
+    assert (rep["hits"], rep["misses"]) == (1, 0)         # ... and loads what this one built
+    assert rep["value"] == pytest.approx(2 * np.sin(0.2) + 0.1, rel=1e-14)
 
 
 @pytest.mark.slow

@@ -27,11 +27,16 @@ library has a record (``<lib>.json``: its name, key, size and sha256, written af
 library); a library whose record is missing or does not match (truncated, garbled, empty,
 another function's) is rebuilt with a one-line notice instead of being loaded (loading a
 truncated library crashes the process). Compilers run in their own process group with
-their own temporary folder; an interrupt ends the group and removes the folder.
+their own temporary folder; an interrupt ends the group and removes the folder. A build
+holds an advisory lock on ``<lib>.lock`` (fcntl.flock), so processes that need the same
+library at once (test workers, campaign workers, two terminals) compile it once: the others
+wait for the lock, then load what the first built.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import json
 import logging
@@ -437,8 +442,43 @@ def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand:
         os.replace(rec_tmp, _record_path(lib))
 
 
+@contextlib.contextmanager
+def _build_lock(lib: Path):
+    """Hold the advisory lock of lib's build (``<lib>.lock``, left in the cache: removing a
+    lock file another process may hold would let a third one build beside it). Waiting polls
+    the lock and calls checkpoint(), so an interrupt is not held up by another process's
+    compile. A cache that cannot hold a lock file builds unlocked."""
+    lib.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        fd = os.open(lib.with_name(lib.name + ".lock"), os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError:
+        yield
+        return
+    try:
+        waited = False
+        while True:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if not waited:
+                    waited = True
+                    LOG_NOTICE.info(f"twinlift: waiting for another process compiling {lib.name}")
+                checkpoint()
+                time.sleep(0.05)
+        yield
+    finally:
+        os.close(fd)  # releases the lock
+
+
 def _expected_signature(built):
     return None if isinstance(built, Parts) else built
+
+
+def library_path(name: str, recipe_key: str, cc: str, flags: tuple) -> tuple[Path, str]:
+    """(the cache's library for compile_cached(name, recipe_key, ...), its key)."""
+    key = _digest(name, recipe_key, source_key(), ca.__version__, cc, " ".join(flags), RECIPE, flags=flags)
+    return cache_dir() / f"{name}_{key}.so", key
 
 
 def compile_cached(name: str, recipe_key: str, build, flags=None):
@@ -457,13 +497,21 @@ def compile_cached(name: str, recipe_key: str, build, flags=None):
         built = build()
         return built.glue(built.functions()) if isinstance(built, Parts) else built
     flags = tuple(flags) if flags is not None else default_flags()
-    key = _digest(name, recipe_key, source_key(), ca.__version__, cc, " ".join(flags), RECIPE, flags=flags)
-    lib = cache_dir() / f"{name}_{key}.so"
+    lib, key = library_path(name, recipe_key, cc, flags)
     t0 = time.perf_counter()
     f = _load(lib, name, key)
     if f is not None:
         LOG.hits.append((name, time.perf_counter() - t0))
         return f
+    with _build_lock(lib):
+        f = _load(lib, name, key)  # built by another process while this one waited
+        if f is not None:
+            LOG.hits.append((name, time.perf_counter() - t0))
+            return f
+        return _build_and_load(build, name, cc, flags, lib, key, t0)
+
+
+def _build_and_load(build, name, cc, flags, lib, key, t0):
     built = build()
     checkpoint()
     try:
@@ -529,6 +577,9 @@ def compile_function(f: ca.Function, flags=None, expand: bool = True) -> ca.Func
     lib = cache_dir() / f"{f.name()}_{key}.so"
     g = _load(lib, f.name(), key)
     if g is None:
-        _build(f, f.name(), cc, fl, lib, key, expand=False)
-        g = _load(lib, f.name(), key)
+        with _build_lock(lib):
+            g = _load(lib, f.name(), key)
+            if g is None:
+                _build(f, f.name(), cc, fl, lib, key, expand=False)
+                g = _load(lib, f.name(), key)
     return g
