@@ -7,8 +7,9 @@
            first flight in fresh processes; the flight on the fast path (fused chunks)
            and step by step, in one process
   e2e      `twinlift-sim examples/paper_mission.yaml` end to end, warm, and its peak memory
-  cold     the same with an empty compile cache (the step compiled once), and where the time
-           goes; then a second run in that cache (warm)
+  cold     the same with an empty compile cache: the tiered compile (fly on -O0, -O1 built
+           in the background), where the time goes, when the -O1 library is ready, a second
+           run in that cache; and the cold run with TWINLIFT_TIERED=0
   numbers  every number is a run-time input: a run with a never-used load coefficient, a
            never-used wind and a new turbulence seed (fresh processes, no compile), against
            a warm run; and the flight with the data folded into the compiled code as
@@ -144,23 +145,43 @@ def section_e2e(args, R):
     R["e2e"] = {"wall_s": best(times), "rss_mb": min(rss)}
 
 
+def _background_done(cache: str, limit_s: float = 180.0) -> float:
+    """Seconds until the tiered compile's background build has installed its library in
+    `cache` (two step libraries, no build folder left); inf past limit_s."""
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < limit_s:
+        libs = list(Path(cache).glob("step_*.so"))
+        if len(libs) >= 2 and not list(Path(cache).glob(".build-*")):
+            return time.perf_counter() - t0
+        time.sleep(0.2)
+    return float("inf")
+
+
 def section_cold(args, R):
     print("\n3. Cold start: an empty compile cache")
-    cold, warm = [], []
+    cold, ready, warm, flat = [], [], [], []
+    sim = [str(BIN / "twinlift-sim"), str(MISSION), "--overwrite", "--quiet"]
     for _ in range(max(1, args.repeat // 2)):
         with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as out:
-            dt, _, _, _ = run_measured([str(BIN / "twinlift-sim"), str(MISSION), "--out", out, "--overwrite",
-                                        "--quiet"], env={"TWINLIFT_CACHE": cache})
-            cold.append(dt)
-            dt, _, _, _ = run_measured([str(BIN / "twinlift-sim"), str(MISSION), "--out", out, "--overwrite",
-                                        "--quiet"], env={"TWINLIFT_CACHE": cache})
-            warm.append(dt)
+            tiered = {"TWINLIFT_CACHE": cache, "TWINLIFT_TIERED": "1"}
+            cold.append(run_measured([*sim, "--out", out], env=tiered)[0])
+            ready.append(_background_done(cache))
+            warm.append(run_measured([*sim, "--out", out], env=tiered)[0])
+        with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as out:
+            flat.append(run_measured([*sim, "--out", out], env={"TWINLIFT_CACHE": cache, "TWINLIFT_TIERED": "0"})[0])
     with tempfile.TemporaryDirectory() as cache:
-        parts = worker("prepare", 8, "[]", env={"TWINLIFT_CACHE": cache})
-    line("twinlift-sim examples/paper_mission.yaml, empty cache", s(best(cold)))
-    line("the same again, the cache now warm", s(best(warm)))
-    line("of the cold run: trim + compile (Mission.prepare)", s(parts["prepare_s"]))
-    R["cold"] = {"wall_s": best(cold), "warm_wall_s": best(warm), "prepare_s": parts["prepare_s"]}
+        parts = worker("prepare", 112, "[]", env={"TWINLIFT_CACHE": cache, "TWINLIFT_TIERED": "1"})
+        _background_done(cache)
+    line("twinlift-sim examples/paper_mission.yaml, empty cache (tiered)", s(best(cold)),
+         "flies on the -O0 build")
+    line("  of it: trim + compile at -O0 (Mission.prepare); the -O0 flight", s(parts["prepare_s"]),
+         f"flight {parts['flight_s']:.2f} s")
+    line("  the -O1 library installed by the background build, after the run", s(best(ready)))
+    line("the same run again, -O1 loaded from the cache", s(best(warm)))
+    line("empty cache, TWINLIFT_TIERED=0 (compile -O1 before flying)", s(best(flat)))
+    R["cold"] = {"wall_s": best(cold), "warm_wall_s": best(warm), "prepare_s": parts["prepare_s"],
+                 "tier0_flight_s": parts["flight_s"], "background_ready_s": best(ready),
+                 "untiered_wall_s": best(flat)}
 
 
 def section_numbers(args, R):
@@ -260,10 +281,13 @@ def main(argv=None) -> int:
     ap.add_argument("--json", help="write the figures to this file")
     ap.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    if args.worker:
+    if args.worker:  # its environment is the section's
         mode, *rest = args.worker
         print(json.dumps({"prepare": worker_prepare}[mode](*rest)))
         return 0
+    # every figure but the cold start's is of the -O1 library: no tiered compile (its -O0
+    # first tier) unless a section asks for it (twinlift.compiled)
+    os.environ["TWINLIFT_TIERED"] = "0"
     if args.repeat is None:
         args.repeat = 2 if args.quick else 5
     import casadi

@@ -18,6 +18,11 @@ from pathlib import Path
 
 import pytest
 
+# The tiered compile (twinlift.compiled) leaves a background compiler behind a cold run: the
+# tests compile at the default flags in the foreground (their subprocesses inherit this),
+# and tests/test_compiled_tiers.py turns it on where it is what they test.
+os.environ["TWINLIFT_TIERED"] = "0"
+
 ROOT = Path(__file__).resolve().parents[1]
 EX = ROOT / "examples"
 BIN = Path(sys.executable).parent

@@ -290,3 +290,24 @@ def test_console_scripts_have_versions():
     for prog in ("twinlift-sim", "twinlift-trim"):
         r = subprocess.run([str(BIN / prog), "--version"], capture_output=True, text=True)
         assert r.returncode == 0 and "twinlift" in r.stdout and "CasADi" in r.stdout
+
+
+@pytest.mark.parametrize("n,kind", [(8961, "noise"), (8961, "ties"), (100003, "sine"), (20000, "flat"),
+                                    (20000, "nan")])
+def test_figure_envelope_keeps_each_buckets_first_last_min_and_max(n, kind):
+    """plots.envelope (vectorized) against its definition written as a loop over the buckets:
+    the first, the first minimum, the first maximum and the last sample of each, in time order."""
+    from twinlift import plots
+    rng = np.random.default_rng(3)
+    t = np.arange(n) * 0.0125
+    y = {"noise": rng.standard_normal(n), "ties": np.round(rng.standard_normal(n), 1), "sine": np.sin(t),
+         "flat": np.zeros(n), "nan": np.where(np.arange(n) % 997 == 5, np.nan, np.cos(t))}[kind]
+    buckets = 1500
+    edges = np.linspace(0, n, buckets + 1).astype(int)
+    want = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        want += sorted({a, a + int(np.argmin(y[a:b])), a + int(np.argmax(y[a:b])), b - 1})
+    tt, yy = plots.envelope(t, y, buckets)
+    np.testing.assert_array_equal(tt, t[want])
+    np.testing.assert_array_equal(yy, y[want])
+    assert plots.envelope(t[:100], y[:100])[0] is not None and len(plots.envelope(t[:100], y[:100])[0]) == 100

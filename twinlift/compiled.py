@@ -31,6 +31,14 @@ their own temporary folder; an interrupt ends the group and removes the folder. 
 holds an advisory lock on ``<lib>.lock`` (fcntl.flock), so processes that need the same
 library at once (test workers, campaign workers, two terminals) compile it once: the others
 wait for the lock, then load what the first built.
+
+Tiered compile (``compile_cached(..., tiered=True)``: a single run, not a campaign): on a
+cache miss the library is first built at -O0 (a quarter of the -O1 compile time; the flight
+about 1.7x slower), used at once, and the same C sources are then compiled at the default
+flags by a detached background process (``python -m twinlift.compiled``: niced, one
+compiler at a time, under the library's lock) that installs the library for the next runs
+and removes its build folder. TWINLIFT_TIERED=0, explicit flags or TWINLIFT_CFLAGS turn it
+off. Both tiers do the same IEEE operations (no fused multiply-adds), so their results agree.
 """
 
 from __future__ import annotations
@@ -45,6 +53,7 @@ import platform
 import shutil
 import signal
 import subprocess
+import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
@@ -66,6 +75,9 @@ def _no_checkpoint() -> None:
 #: interrupt whose exception CasADi swallowed while the graph was built (its argument
 #: conversion catches exceptions raised inside it), so a Ctrl-C does not wait for the compile
 checkpoint: Callable[[], None] = _no_checkpoint
+#: called when a build has started its last compiler and only waits (the command line
+#: imports the writers' modules meanwhile: cli.common.Preload)
+waiting: Callable[[], None] = _no_checkpoint
 
 #: optimisation flags (TWINLIFT_CFLAGS overrides them); PORTABLE_OPT is the fallback
 DEFAULT_OPT = ("-O1", "-march=native", "-ffp-contract=off")
@@ -73,6 +85,13 @@ PORTABLE_OPT = ("-O1", "-ffp-contract=off")
 LINK = ("-fPIC", "-shared")
 FLAGS = (*DEFAULT_OPT, *LINK)
 PORTABLE_FLAGS = (*PORTABLE_OPT, *LINK)
+#: the first tier of a tiered compile (the default flags follow in the background)
+TIER0_FLAGS = ("-O0", "-ffp-contract=off", *LINK)
+#: seconds after which a background build gives up (it normally takes 15-25 s)
+BACKGROUND_TIMEOUT_S = 900
+#: the background build starts when the run that started it ends, or after this many
+#: seconds (a notebook's process lives on): the run keeps both cores meanwhile
+BACKGROUND_DELAY_S = 30.0
 #: what is done to f before its C is generated, and how parts are joined (in the key)
 RECIPE = "expand-cse-parts-2"
 #: an MX function is expanded only if its SX form has at most this many operations
@@ -87,6 +106,7 @@ class CompileLog:
     misses: list = field(default_factory=list)     # (name, seconds to generate + compile)
     fallbacks: list = field(default_factory=list)  # (name, reason)
     rebuilt: list = field(default_factory=list)    # (name, why the cached entry was refused)
+    tier0: list = field(default_factory=list)      # (name, the library built later, pid or None)
 
 
 LOG = CompileLog()
@@ -351,6 +371,7 @@ def _compile_objects(cc: str, flags: tuple, sources, tmp: Path) -> list[Path]:
                 src = src() if callable(src) else src
                 made.append(src)
                 start(src, opt)
+            waiting()
             jobs_.wait()
         except subprocess.CalledProcessError:
             portable = [fl for fl in opt if not fl.endswith("=native")]
@@ -397,13 +418,19 @@ def _clear_stale_builds(folder: Path) -> None:
             pass
 
 
-def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand: bool = True) -> None:
-    """Generate, compile and link `built` (a Function or Parts) into lib, with its record."""
+def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand: bool = True,
+           then: tuple | None = None) -> int | None:
+    """Generate, compile and link `built` (a Function or Parts) into lib, with its record.
+
+    then: (lib, key, flags) of a second build of the same C sources, started in the
+    background once lib is installed (tiered compile); returns its process id (None if it
+    could not be started)."""
     lib.parent.mkdir(parents=True, exist_ok=True)
     _clear_stale_builds(lib.parent)
     with tempfile.TemporaryDirectory(dir=lib.parent, prefix=".build-") as tmp_s:
         tmp = Path(tmp_s)
         (tmp / ".owner").write_text(f"{os.getpid()}\n")
+        sources: list[Path] = []
         if isinstance(built, Parts):
             part_fns = []
 
@@ -414,7 +441,8 @@ def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand:
                     f = prepared(f) if expand else f
                     checkpoint()
                     part_fns.append(f)
-                    return _codegen(f, tmp, f.name())
+                    sources.append(_codegen(f, tmp, f.name()))
+                    return sources[-1]
                 return write
             objs = _compile_objects(cc, flags, [writer(p) for p in built.parts], tmp)
             # the glue calls the parts as externals: each part linked alone, loaded for its
@@ -428,18 +456,118 @@ def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand:
             if top.name() != name:
                 raise ValueError(f"glue made {top.name()!r}, expected {name!r}")
             glue_src = _codegen(top, tmp, f"{name}_glue")
+            sources.append(glue_src)
             objs += _compile_objects(cc, flags, [glue_src], tmp)
         else:
             f = prepared(built) if expand else built
-            objs = _compile_objects(cc, flags, [_codegen(f, tmp, name)], tmp)
+            sources.append(_codegen(f, tmp, name))
+            objs = _compile_objects(cc, flags, sources, tmp)
         out = tmp / lib.name
         _link(cc, objs, out, tmp)
-        record = {"name": name, "key": key, "size": out.stat().st_size, "sha256": _file_sha(out),
-                  "casadi": ca.__version__, "flags": list(flags), "written": time.time()}
-        rec_tmp = tmp / "record.json"
-        rec_tmp.write_text(json.dumps(record))
-        os.replace(out, lib)  # atomic: a half-written library is never picked up
-        os.replace(rec_tmp, _record_path(lib))
+        _install(out, lib, name, key, flags)  # atomic: a half-written library is never picked up
+        if then is not None:
+            return _start_background(sources, name, cc, *then)
+    return None
+
+
+def _install(out: Path, lib: Path, name: str, key: str, flags: tuple) -> None:
+    """Move a linked library into the cache with its record (the record last: a library
+    without its record is never loaded)."""
+    record = {"name": name, "key": key, "size": out.stat().st_size, "sha256": _file_sha(out),
+              "casadi": ca.__version__, "flags": list(flags), "written": time.time()}
+    rec_tmp = out.with_name("record.json")
+    rec_tmp.write_text(json.dumps(record))
+    os.replace(out, lib)
+    os.replace(rec_tmp, _record_path(lib))
+
+
+def _start_background(sources: list[Path], name: str, cc: str, lib: Path, key: str, flags: tuple) -> int | None:
+    """Move the C sources to a build folder of their own and start the detached process that
+    compiles them into lib (``python -m twinlift.compiled``); its process id, or None."""
+    folder = Path(tempfile.mkdtemp(dir=lib.parent, prefix=".build-"))
+    try:
+        for src in sources:
+            os.replace(src, folder / src.name)
+        spec = {"name": name, "cc": cc, "lib": str(lib), "key": key, "flags": list(flags),
+                "sources": [src.name for src in sources], "after_pid": os.getpid(),
+                "delay_s": BACKGROUND_DELAY_S}
+        (folder / "spec.json").write_text(json.dumps(spec))
+        (folder / ".owner").write_text(f"{os.getpid()}\n")
+        p = subprocess.Popen([sys.executable, "-m", "twinlift.compiled", str(folder)], stdin=subprocess.DEVNULL,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+                             close_fds=True, cwd=str(folder))
+    except OSError:
+        shutil.rmtree(folder, ignore_errors=True)
+        return None
+    (folder / ".owner").write_text(f"{p.pid}\n")
+    return p.pid
+
+
+def _wait_for_exit(pid: int, limit_s: float) -> None:
+    """Return when process pid has ended, or after limit_s seconds."""
+    end = time.monotonic() + limit_s
+    while time.monotonic() < end:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return
+        except PermissionError:
+            pass
+        time.sleep(0.1)
+
+
+def _background_main(folder: Path) -> int:
+    """The detached build of a tiered compile: compile the sources in `folder` at their
+    flags, niced and one at a time (a core stays free for the run that started it), under
+    the library's lock; install the library; remove the folder. Exits quietly whatever
+    happens (nobody reads its output): a failed build is retried by the next run."""
+    try:
+        os.nice(19)
+    except OSError:
+        pass
+    def too_long(*_):
+        raise TimeoutError(f"background build over {BACKGROUND_TIMEOUT_S} s")
+    signal.signal(signal.SIGALRM, too_long)
+    signal.alarm(BACKGROUND_TIMEOUT_S)
+    os.environ["TWINLIFT_COMPILE_JOBS"] = "1"
+    try:
+        (folder / ".owner").write_text(f"{os.getpid()}\n")
+        spec = json.loads((folder / "spec.json").read_text())
+        lib = Path(spec["lib"])
+        _wait_for_exit(int(spec["after_pid"]), float(spec["delay_s"]))
+        with _build_lock(lib):
+            if _verified(lib, spec["name"], spec["key"]) is None:
+                return 0  # another process built it meanwhile
+            flags = tuple(spec["flags"])
+            objs = _compile_objects(spec["cc"], flags, [folder / n for n in spec["sources"]], folder)
+            out = folder / lib.name
+            _link(spec["cc"], objs, out, folder)
+            _install(out, lib, spec["name"], spec["key"], flags)
+        return 0
+    except (OSError, ValueError, KeyError, TimeoutError, subprocess.CalledProcessError):
+        return 1
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def tiering() -> bool:
+    """Whether compile_cached(..., tiered=True) may build -O0 first (TWINLIFT_TIERED, default 1)."""
+    return os.environ.get("TWINLIFT_TIERED", "1") != "0" and os.environ.get("TWINLIFT_CFLAGS") is None
+
+
+def _lock_busy(lib: Path) -> bool:
+    """True if some process holds lib's build lock now."""
+    try:
+        fd = os.open(lib.with_name(lib.name + ".lock"), os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        return False
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)
 
 
 @contextlib.contextmanager
@@ -481,12 +609,15 @@ def library_path(name: str, recipe_key: str, cc: str, flags: tuple) -> tuple[Pat
     return cache_dir() / f"{name}_{key}.so", key
 
 
-def compile_cached(name: str, recipe_key: str, build, flags=None):
+def compile_cached(name: str, recipe_key: str, build, flags=None, tiered: bool = False):
     """Like compiling build(), but keyed without building it: the key is recipe_key (what
     determines the function: its options and structure) with source_key(), so a cache hit
     loads the library and never builds the CasADi graph. build() (a Function or Parts) is
     called on a miss only. With no compiler it returns build() (CasADi's VM; for Parts, the
-    glue over the parts as they are)."""
+    glue over the parts as they are).
+
+    tiered: on a miss, build at -O0 first and the default flags in the background (module
+    docstring); a -O0 library already built is used until the other one is installed."""
     cc = compiler()
     if cc is None:
         reason = "no C compiler found (cc, gcc or clang)" if os.environ.get("TWINLIFT_JIT", "1") != "0" \
@@ -503,6 +634,8 @@ def compile_cached(name: str, recipe_key: str, build, flags=None):
     if f is not None:
         LOG.hits.append((name, time.perf_counter() - t0))
         return f
+    if tiered and flags == FLAGS and tiering():
+        return _tiered(name, recipe_key, build, cc, lib, key, t0)
     with _build_lock(lib):
         f = _load(lib, name, key)  # built by another process while this one waited
         if f is not None:
@@ -511,11 +644,41 @@ def compile_cached(name: str, recipe_key: str, build, flags=None):
         return _build_and_load(build, name, cc, flags, lib, key, t0)
 
 
-def _build_and_load(build, name, cc, flags, lib, key, t0):
+def _tiered(name, recipe_key, build, cc, lib, key, t0):
+    """compile_cached's first tier: the -O0 library (built now if missing), with the build
+    of lib (the default flags) in the background unless one runs already."""
+    lib0, key0 = library_path(name, recipe_key, cc, TIER0_FLAGS)
+    with _build_lock(lib0):
+        f = _load(lib0, name, key0)
+        if f is None:
+            return _build_and_load(build, name, cc, TIER0_FLAGS, lib0, key0, t0, then=(lib, key, FLAGS))
+    # the -O0 library is there: the other one is being built, or its build was lost
+    LOG.hits.append((name, time.perf_counter() - t0))
+    if not _lock_busy(lib) and _load(lib, name, key) is None:
+        built = build()
+        checkpoint()
+        pid = _sources_only(built, name, cc, lib, key)
+        LOG.tier0.append((name, lib, pid))
+    return f
+
+
+def _sources_only(built, name, cc, lib, key) -> int | None:
+    """Start the background build of lib from freshly generated sources (a lost build)."""
+    lib0 = lib.with_name(f".regen-{os.getpid()}-{lib.name}")
+    try:
+        return _build(built, name, cc, TIER0_FLAGS, lib0, "regenerated", then=(lib, key, FLAGS))
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    finally:
+        lib0.unlink(missing_ok=True)
+        _record_path(lib0).unlink(missing_ok=True)
+
+
+def _build_and_load(build, name, cc, flags, lib, key, t0, then=None):
     built = build()
     checkpoint()
     try:
-        _build(built, name, cc, flags, lib, key)
+        pid = _build(built, name, cc, flags, lib, key, then=then)
     except (OSError, subprocess.CalledProcessError) as exc:
         detail = getattr(exc, "stderr", b"") or b""
         text = " ".join(detail.decode(errors="replace").split())[:160] if isinstance(detail, bytes) else ""
@@ -524,6 +687,11 @@ def _build_and_load(build, name, cc, flags, lib, key, t0):
         LOG.fallbacks.append((name, reason))
         return built.glue(built.functions()) if isinstance(built, Parts) else built
     LOG.misses.append((name, time.perf_counter() - t0))
+    if then is not None:
+        LOG.tier0.append((name, then[0], pid))
+        where = f"in the background (process {pid})" if pid else "by the next run (it could not be started now)"
+        notice(f"twinlift: {name} compiled quickly (-O0, {time.perf_counter() - t0:.0f} s) for this run, "
+               f"which flies slower; the optimized build (-O1) is done {where} for the next runs")
     f = _load(lib, name, key)
     if f is None:
         raise InstallationError(f"{lib}: the library just built cannot be loaded; remove {cache_dir()} "
@@ -583,3 +751,7 @@ def compile_function(f: ca.Function, flags=None, expand: bool = True) -> ca.Func
                 _build(f, f.name(), cc, fl, lib, key, expand=False)
                 g = _load(lib, f.name(), key)
     return g
+
+
+if __name__ == "__main__":  # the background build of a tiered compile (_start_background)
+    sys.exit(_background_main(Path(sys.argv[1])))

@@ -189,15 +189,19 @@ class Mission:
             sas_g = np.zeros(6)
         return control_vector(tr, named_gains(c), self.limits, sas_g, sas_auth, c.mission.swing_damping.gains())
 
-    def prepare(self, jit: bool = True) -> "Setup":
-        """Everything the flight needs: the trim, the compiled step, gains, commands, air."""
+    def prepare(self, jit: bool = True, tiered: bool = True) -> "Setup":
+        """Everything the flight needs: the trim, the compiled step, gains, commands, air.
+
+        tiered: if the step is not compiled yet, fly on a quick -O0 build while the -O1
+        library is built in the background for the next runs (twinlift.compiled; a
+        campaign passes False: its many flights want the faster code at once)."""
         t0 = time.perf_counter()
         c = self.config
         tr = self.trim()
         trim_seconds = time.perf_counter() - t0
         m = c.mission
         stepper = simulate.Stepper(self.plant, scheme=m.integrator, flapping=m.plant_flapping,
-                                   design=m.controller_rotor, jit=jit)
+                                   design=m.controller_rotor, jit=jit, tiered=tiered)
         y_trim = np.array(model.fn("outputs")(tr.x[:signals.NX1])).ravel()
         gains = named_gains(c)
         lo, hi = self.limits

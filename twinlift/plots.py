@@ -32,15 +32,27 @@ def envelope(t, y, buckets: int = 1500):
     `buckets` runs of samples, in time order; drawn at a figure's width this is the same
     line (every peak kept) with a fraction of the points."""
     import numpy as np
+    t, y = np.asarray(t), np.asarray(y)
     n = len(t)
     if n <= 4 * buckets:
         return t, y
     edges = np.linspace(0, n, buckets + 1).astype(int)
-    idx = []
-    for a, b in zip(edges[:-1], edges[1:]):
-        seg = y[a:b]
-        idx += sorted({a, a + int(np.argmin(seg)), a + int(np.argmax(seg)), b - 1})
-    idx = np.asarray(idx)
+    starts = edges[:-1]
+    if np.isnan(y).any():  # argmin/argmax keep a NaN; the comparison below would not
+        idx = []
+        for a, b in zip(starts, edges[1:]):
+            seg = y[a:b]
+            idx += [a, a + int(np.argmin(seg)), a + int(np.argmax(seg)), b - 1]
+        idx = np.unique(idx)
+        return t[idx], y[idx]
+    bucket = np.repeat(np.arange(buckets), np.diff(edges))
+
+    def first(where):  # in each bucket, the first sample where `where` holds
+        pos = np.flatnonzero(where)
+        return pos[np.unique(bucket[pos], return_index=True)[1]]
+    lo = first(y == np.minimum.reduceat(y, starts)[bucket])
+    hi = first(y == np.maximum.reduceat(y, starts)[bucket])
+    idx = np.unique(np.concatenate([starts, lo, hi, edges[1:] - 1]))  # sorted: time order
     return t[idx], y[idx]
 
 

@@ -308,7 +308,8 @@ def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None) ->
     units = column_units()
     fields = [pa.field(n, pa.float64(), metadata={"unit": units[n]}) for n in columns()]
     schema = pa.schema(fields, metadata={k: json.dumps(v) for k, v in (metadata or {}).items()})
-    table = pa.Table.from_arrays([pa.array(data[:, k]) for k in range(data.shape[1])], schema=schema)
+    cols = np.asfortranarray(data)  # each column contiguous: pyarrow takes it without a strided copy
+    table = pa.Table.from_arrays([pa.array(cols[:, k]) for k in range(cols.shape[1])], schema=schema)
     try:
         pq.write_table(table, path, compression="snappy")
     except OSError as exc:

@@ -260,6 +260,7 @@ class Stepper:
     chunk: int = 400
     jit: bool = True
     step: object = None  # a step function to use as it is (benchmarks); default: compiled
+    tiered: bool = False  # a cold compile flies on -O0 while -O1 is built (twinlift.compiled)
 
     def __post_init__(self):
         t0 = time.perf_counter()
@@ -273,7 +274,7 @@ class Stepper:
         if self.step is not None:
             pass
         elif self.jit:
-            self.step = compiled.compile_cached(name, self.plant.key(), build)
+            self.step = compiled.compile_cached(name, self.plant.key(), build, tiered=self.tiered)
         else:
             self.step = step_function(self.plant, self.scheme, self.flapping, self.design, self.outputs)
         self.compile_seconds = time.perf_counter() - t0  # about 0 but for a cache miss

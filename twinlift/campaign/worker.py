@@ -299,7 +299,7 @@ def run_sample(job: dict) -> dict:
                 timing["trim_s"] = time.perf_counter() - t1
             t2 = time.perf_counter()
             with pooled_steppers():
-                setup = m.prepare()
+                setup = m.prepare(tiered=False)
                 timing["prepare_s"] = time.perf_counter() - t2
                 warnings = [str(w) for w in (getattr(setup, "warnings", None) or [])]
                 flight = mission_mod.fly(setup)
@@ -352,7 +352,7 @@ def warm(job: dict, pool: bool = True) -> dict:
             try:
                 _trimmed(m)
                 with pooling():
-                    m.prepare()
+                    m.prepare(tiered=False)
             except Exception:  # noqa: BLE001 - no trim: at least the compiled step
                 from .. import simulate
                 c = m.config

@@ -102,6 +102,48 @@ class Signals:
             signal.signal(sig, h if h is not None else signal.SIG_DFL)
 
 
+class Preload:
+    """Imports `modules` in a thread while a cold compile leaves the main thread waiting
+    for the compiler (twinlift.compiled.waiting): the results' writers need pandas and
+    matplotlib, about 1 s of imports. Started only then: beside the trim or the graph
+    building it would only compete for the interpreter. join() before forking
+    (results.CsvWriter): a fork while a thread holds an import lock could leave the child
+    stuck. An import that fails here is tried again, and reported, where it is used."""
+
+    def __init__(self, modules):
+        self.modules = tuple(modules)
+        self.thread = None
+
+    def __enter__(self):
+        from .. import compiled
+        self._previous = compiled.waiting
+        compiled.waiting = self.start
+        return self
+
+    def __exit__(self, *exc):
+        from .. import compiled
+        compiled.waiting = self._previous
+        self.join()
+        return False
+
+    def start(self) -> None:
+        if self.thread is None:
+            self.thread = threading.Thread(target=self._load, name="twinlift-preload", daemon=True)
+            self.thread.start()
+
+    def join(self) -> None:
+        if self.thread is not None:
+            self.thread.join()
+
+    def _load(self) -> None:
+        import importlib
+        for name in self.modules:
+            try:
+                importlib.import_module(name)
+            except Exception:  # noqa: BLE001 - the real import reports it
+                pass
+
+
 def run(prog: str, body, args, debug: bool = False) -> int:
     """Call body(args) and turn whatever it raises into one line and an exit status."""
     handler = _Notice(prog)

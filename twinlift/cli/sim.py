@@ -57,7 +57,8 @@ def _run(args) -> int:
 
     results.ignore_file_size_signal()
     t_start = time.perf_counter()
-    with common.Signals() as sig:
+    with common.Signals() as sig, common.Preload(("pandas", "pyarrow.parquet", "matplotlib.figure",
+                                                  "matplotlib.backends.backend_agg")) as loading:
         mission = Mission.from_yaml(args.mission, args.set)
         o = mission.config.output
         if args.dpi is not None and not 30 <= args.dpi <= 600:
@@ -75,6 +76,7 @@ def _run(args) -> int:
                                 f"flying {mission.config.mission.end_time_s:g} s at dt = {setup.dt:g} s "
                                 f"({mission.config.mission.integrator}, {mission.config.system.cables} cables)")
                 sinks, written = [], []
+                loading.join()  # before the CSV writer's fork
                 if "csv" in o.formats:
                     writer = results.CsvWriter(out.path("timeseries.csv"))
                     sinks.append(writer)

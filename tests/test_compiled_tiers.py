@@ -1,0 +1,145 @@
+"""The tiered compile (twinlift.compiled): a cold cache flies on a -O0 build at once, and a
+detached background process installs the -O1 library for the next runs.
+
+Checked against the untiered build: the same values to the last bit (both tiers do the same
+IEEE operations), the -O1 library in the cache with its record, a lost background build
+started again, nothing left behind. conftest turns tiering off for the other tests."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from conftest import BIN, EX, LIFT
+from twinlift import compiled
+
+pytestmark = pytest.mark.skipif(compiled.compiler() is None, reason="needs a C compiler")
+
+
+def _parts():
+    x = ca.SX.sym("x", 3)
+    a = ca.Function("tier_probe_a", [x], [ca.sin(x) * 2 + ca.exp(-x)])
+    b = ca.Function("tier_probe_b", [x], [ca.cos(x) * x[0] + ca.sqrt(1 + x * x)])
+
+    def glue(parts):
+        pa, pb = parts
+        X = ca.MX.sym("x", 3)
+        return ca.Function("tier_probe", [X], [pa(X) * pb(X)])
+    return compiled.Parts([a, b], glue)
+
+
+def _wait_for(pred, limit_s=90.0):
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < limit_s:
+        if pred():
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def _record(lib: Path) -> dict:
+    return json.loads(lib.with_name(lib.name + ".json").read_text())
+
+
+@pytest.fixture
+def tiered(tmp_path, monkeypatch):
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("TWINLIFT_CACHE", str(cache))
+    monkeypatch.setenv("TWINLIFT_TIERED", "1")
+    monkeypatch.delenv("TWINLIFT_CFLAGS", raising=False)
+    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 0.0)
+    monkeypatch.setattr(compiled, "LOG", compiled.CompileLog())
+    loaded = []
+    real_load = compiled._load
+
+    def load(lib, name, key, expect=None):
+        f = real_load(lib, name, key, expect)
+        if f is not None:
+            loaded.append(lib)
+        return f
+    monkeypatch.setattr(compiled, "_load", load)
+    cc = compiled.compiler()
+    lib1, _ = compiled.library_path("tier_probe", "probe", cc, compiled.FLAGS)
+    lib0, _ = compiled.library_path("tier_probe", "probe", cc, compiled.TIER0_FLAGS)
+    return cache, lib0, lib1, loaded
+
+
+def test_a_cold_cache_flies_on_O0_and_the_background_installs_O1(tiered):
+    cache, lib0, lib1, loaded = tiered
+    x = [0.3, -1.2, 2.5]
+    want = np.array(_parts().glue(_parts().functions())(x)).ravel()   # CasADi's VM
+    f0 = compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+    (name, lib, pid), = compiled.LOG.tier0
+    assert (name, lib, loaded) == ("tier_probe", lib1, [lib0]) and pid
+    assert _record(lib0)["flags"][0] == "-O0"
+    np.testing.assert_allclose(np.array(f0(x)).ravel(), want, rtol=1e-14)
+    assert _wait_for(lambda: lib1.exists() and not list(cache.glob(".build-*"))), "no -O1 library"
+    assert _record(lib1)["flags"] == list(compiled.FLAGS)
+    f1 = compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+    assert loaded[-1] == lib1 and len(compiled.LOG.tier0) == 1        # no second -O0 build
+    assert np.array_equal(np.array(f1(x)).ravel(), np.array(f0(x)).ravel())   # to the last bit
+    assert sorted(p.name for p in cache.iterdir() if p.name.startswith(".")) == []
+
+
+def test_the_background_waits_for_its_run_then_builds(tiered, monkeypatch):
+    cache, lib0, lib1, loaded = tiered
+    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 4.0)
+    compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+    (_, _, pid), = compiled.LOG.tier0
+    time.sleep(1.5)
+    assert not lib1.exists()                   # this process still runs: it waits ...
+    os.kill(pid, 0)
+    assert _wait_for(lambda: lib1.exists())    # ... at most delay_s
+
+
+def test_a_lost_background_build_is_started_again(tiered, monkeypatch):
+    cache, lib0, lib1, loaded = tiered
+    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 60.0)
+    compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+    (_, _, pid), = compiled.LOG.tier0
+    os.kill(pid, signal.SIGKILL)
+    assert _wait_for(lambda: not compiled._lock_busy(lib1), 10)
+    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 0.0)
+    compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)   # -O0 loaded, build restarted
+    assert loaded == [lib0, lib0] and len(compiled.LOG.tier0) == 2 and compiled.LOG.tier0[1][2] != pid
+    assert _wait_for(lambda: lib1.exists() and len(list(cache.glob(".build-*"))) <= 1)
+    compiled._clear_stale_builds(cache)        # the killed build's folder: its owner is gone
+    assert list(cache.glob(".build-*")) == [] and not list(cache.glob(".regen-*"))
+
+
+def test_no_tiers_for_campaigns_explicit_flags_or_when_turned_off(tiered, monkeypatch):
+    cache, lib0, lib1, loaded = tiered
+    compiled.compile_cached("tier_probe", "probe", _parts)                # tiered=False: -O1 at once
+    assert loaded == [lib1] and not lib0.exists() and compiled.LOG.tier0 == []
+    monkeypatch.setenv("TWINLIFT_TIERED", "0")
+    assert not compiled.tiering()
+    monkeypatch.setenv("TWINLIFT_TIERED", "1")
+    monkeypatch.setenv("TWINLIFT_CFLAGS", "-O2")
+    assert not compiled.tiering()
+
+
+@pytest.mark.slow
+def test_twinlift_sim_cold_tiered_run_gives_the_untiered_results(tmp_path):
+    env = dict(os.environ, TWINLIFT_TIERED="1", TWINLIFT_CACHE=str(tmp_path / "c1"))
+    sets = [a for s in LIFT for a in ("--set", s)]
+    r = subprocess.run([str(BIN / "twinlift-sim"), str(EX / "paper_mission.yaml"), *sets, "--out",
+                        str(tmp_path / "a"), "--quiet"], env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    notes = [ln for ln in r.stderr.splitlines() if "compiled quickly (-O0" in ln]
+    assert len(notes) == 1 and "in the background (process" in notes[0], r.stderr
+    env0 = dict(os.environ, TWINLIFT_TIERED="0", TWINLIFT_CACHE=str(tmp_path / "c2"))
+    r = subprocess.run([str(BIN / "twinlift-sim"), str(EX / "paper_mission.yaml"), *sets, "--out",
+                        str(tmp_path / "b"), "--quiet"], env=env0, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    a = (tmp_path / "a" / "timeseries.csv").read_bytes()
+    assert a == (tmp_path / "b" / "timeseries.csv").read_bytes()
+    assert _wait_for(lambda: len(list((tmp_path / "c1").glob("step_*.so"))) == 2
+                     and not list((tmp_path / "c1").glob(".build-*")), 180)
