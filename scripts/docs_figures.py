@@ -7,7 +7,8 @@ The documents carry generated blocks between two markers:
     <!-- /figures:NAME -->
 
 ``--write`` flies the missions, trims the system and rewrites every block (and
-docs/figures.json, the numbers behind them); ``--check`` does the same into memory and
+docs/figures.json, the numbers behind them, and docs/figures/weather/disturbed.png);
+``--check`` does the same into memory and
 exits 1, naming the file and block, if any block differs from what the code gives now
 (`make check-docs`, run by CI). Numbers are printed at the precision the text quotes, so
 rounding noise between machines does not show.
@@ -24,6 +25,8 @@ import math
 import re
 import sys
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -195,13 +198,88 @@ def stops_block(runs) -> tuple[str, dict]:
     return ("\n".join(lines) + "\n") if lines else "- (every mission completes)\n", nums
 
 
-def blocks() -> tuple[dict, dict]:
+#: the disturbed examples of docs/atmosphere.md section 9: (run, label)
+WEATHER = (("paper", "still air: the paper's mission"), ("crosswind", "the paper's mission in a 15-kt crosswind"),
+           ("turbulence", "hover, 10-kt wind, moderate Dryden turbulence"),
+           ("gust", "hover, 15-ft/s 1-cosine side gust"))
+WEATHER_FIGURE = ROOT / "docs" / "figures" / "weather" / "disturbed.png"
+
+
+def weather_block(runs) -> tuple[str, dict]:
+    """What the wind and turbulence do to the scorecard's disturbed-flight entries."""
+    keys = (("rms_error_xbar_ft", "ft"), ("rms_error_ybar_ft", "ft"), ("rms_error_z4_ft", "ft"),
+            ("load_swing_rms_ft", "ft"), ("load_swing_peak_ft", "ft"), ("T1_minus_T2_peak_lb", "lb"),
+            ("wind_peak_fps", "ft/s"), ("final_position_error_ft", "ft"))
+    rows = ["| mission | ends | RMS error xbar, ybar, z4 | load swing RMS / peak | peak abs(T1 - T2) | "
+            "peak wind at a body | final error |", "|---|---|---|---|---|---|---|"]
+    nums = {}
+    for name, label in WEATHER:
+        r = runs[name]
+        m = r.summary["metrics"]
+        nums[name] = {"complete": r.complete, **{k: m.get(k) for k, _ in keys}}
+        ends = "complete" if r.complete else f"stopped at {r.summary['stopped']['time_s']:.1f} s"
+        rows.append(f"| {label} | {ends} | {_g(m.get('rms_error_xbar_ft'), '', 2)}, "
+                    f"{_g(m.get('rms_error_ybar_ft'), '', 2)}, {_g(m.get('rms_error_z4_ft'), 'ft', 2)} | "
+                    f"{_g(m.get('load_swing_rms_ft'), '', 2)} / {_g(m.get('load_swing_peak_ft'), 'ft', 2)} | "
+                    f"{_g(m.get('T1_minus_T2_peak_lb'), 'lb')} | {_g(m.get('wind_peak_fps'), 'ft/s', 2)} | "
+                    f"{_g(m.get('final_position_error_ft'), 'ft', 2)} |")
+    return "\n".join(rows) + "\n", nums
+
+
+def weather_figure(runs, path: Path) -> None:
+    """docs/figures/weather/disturbed.png: for each disturbed example (a column), the load's
+    deviation from its command (ft; height up), the cable tensions (lb) and the air velocity
+    at the load (ft/s, inertial axes; z down)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from twinlift.plots import envelope
+    cols = [(n, lab) for n, lab in WEATHER if n != "paper"]
+    fig = Figure(figsize=(13, 8.5))
+    axes = fig.subplots(3, len(cols), sharex="col")
+    for j, (name, label) in enumerate(cols):
+        d = runs[name].series
+        t = d["t"].to_numpy()
+
+        def ln(ax, y, lab, style="-"):
+            ax.plot(*envelope(t, np.asarray(y, float)), style, lw=1.1, label=lab)
+        x4c = d["x4"].iloc[0] + (d["xbar_c"] - d["xbar_c"].iloc[0])
+        y4c = d["y4"].iloc[0] + (d["ybar_c"] - d["ybar_c"].iloc[0])
+        ax = axes[0, j]
+        ln(ax, d["x4"] - x4c, "x4 - command")
+        ln(ax, d["y4"] - y4c, "y4 - command", "--")
+        ln(ax, -(d["z4"] - d["z4_c"]), "height - command", ":")
+        ax.set_title(label, fontsize=9)
+        ax.set_ylabel("load deviation (ft)")
+        ax = axes[1, j]
+        for i, st in zip((1, 2, 3, 4), ("-", "--", "-.", ":")):
+            ln(ax, d[f"T{i}"], f"T{i}", st)
+        ax.set_ylabel("cable tension (lb)")
+        ax = axes[2, j]
+        for c, st in (("u", "-"), ("v", "--"), ("w", ":")):
+            ln(ax, d[f"wind_{c}_4"], f"{c} (inertial{', down' if c == 'w' else ''})", st)
+        ax.set_ylabel("air velocity at the load (ft/s)")
+        ax.set_xlabel("time (s)")
+        for ax in axes[:, j]:
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7, loc="best")
+    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.06, top=0.96, wspace=0.28, hspace=0.12)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    print(f"wrote {path.relative_to(ROOT)}")
+
+
+def blocks(figures: bool = False) -> tuple[dict, dict]:
     runs = _runs()
     out, nums = {}, {}
     for name, fn in (("scorecard", lambda: scorecard_block(runs)), ("trim", trim_block),
                      ("wind_trim", wind_trim_block),
-                     ("beyond", lambda: beyond_block(runs)), ("stops", lambda: stops_block(runs))):
+                     ("beyond", lambda: beyond_block(runs)), ("stops", lambda: stops_block(runs)),
+                     ("weather", lambda: weather_block(runs))):
         out[name], nums[name] = fn()
+    if figures:
+        weather_figure(runs, WEATHER_FIGURE)
     return out, nums
 
 
@@ -223,7 +301,7 @@ def main(argv=None) -> int:
     g.add_argument("--write", action="store_true", help="rewrite the blocks and docs/figures.json")
     g.add_argument("--check", action="store_true", help="exit 1 if a block differs from the code's figures")
     a = ap.parse_args(argv)
-    made, nums = blocks()
+    made, nums = blocks(figures=a.write)
     bad = []
     for f in DOCS:
         text = f.read_text()
