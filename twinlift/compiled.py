@@ -91,7 +91,7 @@ TIER0_FLAGS = ("-O0", "-ffp-contract=off", *LINK)
 BACKGROUND_TIMEOUT_S = 900
 #: the background build starts when the run that started it ends, or after this many
 #: seconds (a notebook's process lives on): the run keeps both cores meanwhile
-BACKGROUND_DELAY_S = 30.0
+BACKGROUND_DELAY_S = 10.0
 #: what is done to f before its C is generated, and how parts are joined (in the key)
 RECIPE = "expand-cse-parts-2"
 #: an MX function is expanded only if its SX form has at most this many operations

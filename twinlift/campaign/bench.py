@@ -45,7 +45,8 @@ def benchmark_throughput(mission_path, samples: int = 16, line=None, workers=(1,
     mission_path = Path(mission_path).resolve()
     base = Mission.from_yaml(mission_path)
     m4 = float(base.parameters["m4"])
-    base.run()  # compile cache and trim functions warm, as the workers will be
+    # compile cache (-O1, not the tiered -O0) and trim functions warm, as the workers will be
+    base.run(setup=base.prepare(tiered=False))
     singles, flights = [], []
     for k in range(3):
         t = time.perf_counter()
