@@ -115,6 +115,20 @@ def test_a_lost_background_build_is_started_again(tiered, monkeypatch):
     assert list(cache.glob(".build-*")) == [] and not list(cache.glob(".regen-*"))
 
 
+def test_a_build_lost_twice_is_done_in_the_foreground(tiered, monkeypatch):
+    """A background build that keeps failing must not cost every run a -O0 rebuild: the
+    second loss builds -O1 in the run itself, where a failure gets its notice."""
+    cache, lib0, lib1, loaded = tiered
+    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 60.0)
+    for _ in range(2):
+        compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+        os.kill(compiled.LOG.tier0[-1][2], signal.SIGKILL)
+    assert len(compiled.LOG.tier0) == 2 and not compiled.LOG.misses[1:]
+    compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+    assert loaded[-1] == lib1 and len(compiled.LOG.tier0) == 2 and len(compiled.LOG.misses) == 2
+    assert _record(lib1)["flags"] == list(compiled.FLAGS)
+
+
 def test_no_tiers_for_campaigns_explicit_flags_or_when_turned_off(tiered, monkeypatch):
     cache, lib0, lib1, loaded = tiered
     compiled.compile_cached("tier_probe", "probe", _parts)                # tiered=False: -O1 at once

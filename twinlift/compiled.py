@@ -653,12 +653,20 @@ def _tiered(name, recipe_key, build, cc, lib, key, t0):
         if f is None:
             return _build_and_load(build, name, cc, TIER0_FLAGS, lib0, key0, t0, then=(lib, key, FLAGS))
     # the -O0 library is there: the other one is being built, or its build was lost
-    LOG.hits.append((name, time.perf_counter() - t0))
     if not _lock_busy(lib) and _load(lib, name, key) is None:
+        restarted = lib0.with_name(lib0.name + ".restarted")
+        if restarted.exists():  # lost twice: build it here, where a failure is reported
+            with _build_lock(lib):
+                return _build_and_load(build, name, cc, FLAGS, lib, key, t0)
+        try:
+            restarted.touch()
+        except OSError:
+            pass
         built = build()
         checkpoint()
         pid = _sources_only(built, name, cc, lib, key)
         LOG.tier0.append((name, lib, pid))
+    LOG.hits.append((name, time.perf_counter() - t0))
     return f
 
 
