@@ -230,6 +230,10 @@ def _record_path(lib: Path) -> Path:
     return lib.with_name(lib.name + ".json")
 
 
+def _lock_path(lib: Path) -> Path:
+    return lib.with_name(lib.name + ".lock")
+
+
 def _verified(lib: Path, name: str, key: str) -> str | None:
     """None if lib is the library its record says (name, key, size, sha256), else why not."""
     rec_path = _record_path(lib)
@@ -464,21 +468,25 @@ def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand:
             objs = _compile_objects(cc, flags, sources, tmp)
         out = tmp / lib.name
         _link(cc, objs, out, tmp)
-        _install(out, lib, name, key, flags)  # atomic: a half-written library is never picked up
+        _install_library(out, lib, name, key, flags)  # atomic: a half-written library is never picked up
         if then is not None:
             return _start_background(sources, name, cc, *then)
     return None
 
 
-def _install(out: Path, lib: Path, name: str, key: str, flags: tuple) -> None:
-    """Move a linked library into the cache with its record (the record last: a library
-    without its record is never loaded)."""
-    record = {"name": name, "key": key, "size": out.stat().st_size, "sha256": _file_sha(out),
-              "casadi": ca.__version__, "flags": list(flags), "written": time.time()}
-    rec_tmp = out.with_name("record.json")
+def _install(out: Path, entry: Path, name: str, key: str, **extra) -> None:
+    """Move a finished file (a linked library, a serialized function) into the cache as
+    `entry`, with its record (name, key, size, sha256 and `extra`; written beside `out` as
+    ``<out>.json``, moved in last: an entry without its record is never loaded)."""
+    record = {"name": name, "key": key, "size": out.stat().st_size, "sha256": _file_sha(out), **extra}
+    rec_tmp = _record_path(out)
     rec_tmp.write_text(json.dumps(record))
-    os.replace(out, lib)
-    os.replace(rec_tmp, _record_path(lib))
+    os.replace(out, entry)
+    os.replace(rec_tmp, _record_path(entry))
+
+
+def _install_library(out: Path, lib: Path, name: str, key: str, flags: tuple) -> None:
+    _install(out, lib, name, key, casadi=ca.__version__, flags=list(flags), written=time.time())
 
 
 def _start_background(sources: list[Path], name: str, cc: str, lib: Path, key: str, flags: tuple) -> int | None:
@@ -542,7 +550,7 @@ def _background_main(folder: Path) -> int:
             objs = _compile_objects(spec["cc"], flags, [folder / n for n in spec["sources"]], folder)
             out = folder / lib.name
             _link(spec["cc"], objs, out, folder)
-            _install(out, lib, spec["name"], spec["key"], flags)
+            _install_library(out, lib, spec["name"], spec["key"], flags)
         return 0
     except (OSError, ValueError, KeyError, TimeoutError, subprocess.CalledProcessError):
         return 1
@@ -558,7 +566,7 @@ def tiering() -> bool:
 def _lock_busy(lib: Path) -> bool:
     """True if some process holds lib's build lock now."""
     try:
-        fd = os.open(lib.with_name(lib.name + ".lock"), os.O_RDWR | os.O_CREAT, 0o644)
+        fd = os.open(_lock_path(lib), os.O_RDWR | os.O_CREAT, 0o644)
     except OSError:
         return False
     try:
@@ -578,7 +586,7 @@ def _build_lock(lib: Path):
     compile. A cache that cannot hold a lock file builds unlocked."""
     lib.parent.mkdir(parents=True, exist_ok=True)
     try:
-        fd = os.open(lib.with_name(lib.name + ".lock"), os.O_RDWR | os.O_CREAT, 0o644)
+        fd = os.open(_lock_path(lib), os.O_RDWR | os.O_CREAT, 0o644)
     except OSError:
         yield
         return
@@ -721,19 +729,15 @@ def cached_function(name: str, recipe_key: str, build) -> ca.Function:
             pass
     f = build()
     tmp = path.with_name(f".{path.name}.{os.getpid()}")
-    rec_tmp = path.with_name(f".{path.name}.{os.getpid()}.json")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         f.save(str(tmp))
-        record = {"name": name, "key": key, "size": tmp.stat().st_size, "sha256": _file_sha(tmp)}
-        rec_tmp.write_text(json.dumps(record))
-        os.replace(tmp, path)
-        os.replace(rec_tmp, _record_path(path))
+        _install(tmp, path, name, key)
     except OSError:
         pass  # a cache that cannot be written: the function is used as built
     finally:  # an interrupt (or a failure) leaves no temporary file; a lone entry is rebuilt
         tmp.unlink(missing_ok=True)
-        rec_tmp.unlink(missing_ok=True)
+        _record_path(tmp).unlink(missing_ok=True)
     return f
 
 
