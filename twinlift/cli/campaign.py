@@ -51,8 +51,7 @@ def _parser():
     ap.add_argument("--dry-run", action="store_true",
                     help="validate every sample and print the sample table; fly nothing")
     ap.add_argument("--quiet", action="store_true", help="no progress bar (the table is still printed)")
-    ap.add_argument("--debug", action="store_true", help="show tracebacks")
-    ap.add_argument("--version", action="version", version=common.version_text("twinlift-campaign"))
+    common.standard_options(ap, "twinlift-campaign")
     return ap
 
 

@@ -179,6 +179,12 @@ def run(prog: str, body, args, debug: bool = False) -> int:
         log.removeHandler(handler)
 
 
+def standard_options(parser, prog: str) -> None:
+    """The options every twinlift command has: --debug (tracebacks) and --version."""
+    parser.add_argument("--debug", action="store_true", help="show tracebacks")
+    parser.add_argument("--version", action="version", version=version_text(prog))
+
+
 def version_text(prog: str) -> str:
     import casadi
 

@@ -43,8 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="inputs of the linear model: blade angles (rad) or cockpit sticks (in)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="sets",
                    help="mission override as in twinlift-sim --set (repeatable)")
-    p.add_argument("--debug", action="store_true", help="show tracebacks")
-    p.add_argument("--version", action="version", version=common.version_text(PROG))
+    common.standard_options(p, PROG)
     return p
 
 

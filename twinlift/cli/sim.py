@@ -38,8 +38,7 @@ def _parser():
     ap.add_argument("--path", choices=("fused", "steps"), default="fused",
                     help="fused: many steps per compiled call (default); steps: one call per step")
     ap.add_argument("--quiet", action="store_true", help="no progress bar (the scorecard is still printed)")
-    ap.add_argument("--debug", action="store_true", help="show tracebacks")
-    ap.add_argument("--version", action="version", version=common.version_text("twinlift-sim"))
+    common.standard_options(ap, "twinlift-sim")
     return ap
 
 

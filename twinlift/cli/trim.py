@@ -62,8 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--wind-from-deg", type=float, default=0.0, metavar="CHI",
                         help="where the wind comes from, deg from the flight direction toward the right "
                              "(0 = a headwind; with --single)")
-    parser.add_argument("--debug", action="store_true", help="show tracebacks")
-    parser.add_argument("--version", action="version", version=common.version_text(PROG))
+    common.standard_options(parser, PROG)
     return parser
 
 

@@ -43,8 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=float, default=4.0, metavar="X",
                    help="seconds of flight per second of the GIF/MP4 (default 4)")
     p.add_argument("--dpi", type=int, default=100, metavar="DPI", help="resolution of the GIF/MP4 (default 100: 800 x 600)")
-    p.add_argument("--debug", action="store_true", help="show tracebacks")
-    p.add_argument("--version", action="version", version=common.version_text(PROG))
+    common.standard_options(p, PROG)
     return p
 
 
