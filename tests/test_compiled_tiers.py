@@ -157,3 +157,35 @@ def test_twinlift_sim_cold_tiered_run_gives_the_untiered_results(tmp_path):
     assert a == (tmp_path / "b" / "timeseries.csv").read_bytes()
     assert _wait_for(lambda: len(list((tmp_path / "c1").glob("step_*.so"))) == 2
                      and not list((tmp_path / "c1").glob(".build-*")), 180)
+
+
+# ------------------------------------------------- the caller's work while the compiler runs
+
+def test_meanwhile_runs_once_while_the_first_compiler_runs_and_once_on_a_hit(tiered, monkeypatch):
+    cache, lib0, lib1, loaded = tiered
+    seen = []
+
+    def trim():  # what Mission.prepare does here: the trim, while the step compiles
+        builds = list(cache.glob(".build-*"))
+        seen.append({"building": len(builds) == 1, "source": sorted(p.name for p in builds[0].glob("*.c"))
+                     if builds else [], "installed": lib1.exists()})
+    compiled.compile_cached("tier_probe", "probe", _parts, meanwhile=trim)
+    # one call, with the first part's source written and its compiler started, nothing installed
+    assert seen == [{"building": True, "source": ["tier_probe_a.c"], "installed": False}]
+    compiled.compile_cached("tier_probe", "probe", _parts, meanwhile=trim)   # a hit: called at once
+    assert len(seen) == 2 and seen[1]["installed"] and not seen[1]["building"]
+    monkeypatch.setenv("TWINLIFT_JIT", "0")                                   # CasADi's VM: still once
+    compiled.compile_cached("tier_probe", "probe", _parts, meanwhile=trim)
+    assert len(seen) == 3
+
+
+@pytest.mark.parametrize("error", [ValueError("the trim failed"), OSError("disk full in the trim")])
+def test_an_error_in_meanwhile_ends_the_build_and_is_not_taken_for_a_compile_failure(tiered, error):
+    cache, lib0, lib1, loaded = tiered
+
+    def trim():
+        raise error
+    with pytest.raises(type(error)) as got:
+        compiled.compile_cached("tier_probe", "probe", _parts, meanwhile=trim)
+    assert got.value is error                        # not a VM fallback with a "compilation failed"
+    assert compiled.LOG.fallbacks == [] and not lib1.exists() and not list(cache.glob(".build-*"))

@@ -173,6 +173,9 @@ CASES = [
     ("set-segment-value", SEG3, ["mission.segments[1].target_ft=far"],
      f"{F} (--set mission.segments[1].target_ft=far): mission.segments[1].target_ft: expected a number, "
      "got 'far'"),
+    ("set-model-option-not-0-or-1", "", ["system.aero.uh60.tail_wake_model=0.5"],
+     f"{F} (--set system.aero.uh60.tail_wake_model=0.5): system.aero.uh60.tail_wake_model: expected 0 or 1 "
+     "(a model option: it chooses between equations; twinlift/aero/data/uh60.yaml), got 0.5"),
     ("set-makes-segment-late", SEG3, ["mission.end_time_s=12"],
      f"{F}: mission.segments[1]: expected to end by mission.end_time_s = 12 s, got start_s + duration_s = 15 s"),
 ]

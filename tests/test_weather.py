@@ -172,3 +172,57 @@ def test_the_disturbed_examples_fly(example):
     if example == "paper_mission_crosswind.yaml":
         assert m["final_position_error_ft"] < 2 and m["cross_track_peak_ft"] < 10
     assert m["load_swing_peak_ft"] > 0.5  # the air moves the load
+
+
+# ------------------------------------------ the UH-60 model options: structure, not numbers
+
+def _option(a, name, value):
+    a = np.array(a, float)
+    a[system.AERO.names.index(name)] = value
+    return a
+
+
+def test_a_plant_folds_its_model_options_and_gives_the_general_plants_values():
+    """The model options (uh60.MODEL_OPTIONS) choose between equations; a plant folds its own
+    values (system.Plant.of). Second formulation: the general plant, with every option a
+    run-time input, at the same data: the same rotor state and wrench, for the defaults and
+    with each option flipped (mr_kappa 1.15, so that kappa_in_inflow matters)."""
+    from twinlift.aero import uh60
+    m = Mission.from_yaml(EX / "paper_mission.yaml")
+    tr = m.trim()
+    rng = np.random.default_rng(5)
+    general = system.functions(system.Plant("inelastic"))
+    base = _option(system.aero_vector(), "mr_kappa", 1.15)
+    for flip in (None, *uh60.MODEL_OPTIONS):
+        a = base if flip is None else _option(base, flip, 1.0 - base[system.AERO.names.index(flip)])
+        plant = system.Plant.of("inelastic", a)
+        assert plant.options is not None and dict(plant.options) == {
+            n: a[system.AERO.names.index(n)] for n in uh60.MODEL_OPTIONS}
+        f = system.functions(plant)
+        for _ in range(2):
+            x = tr.x + rng.normal(0, 0.02, tr.x.size) * np.r_[np.ones(24), 20 * np.ones(24)]
+            u = tr.u + rng.normal(0, 0.01, 8)
+            air = rng.normal(0, 5, signals.NAIR)
+            z = np.array(general["rotor_state"](x, u, a, m.rho, air)).ravel()
+            np.testing.assert_allclose(np.array(f["rotor_state"](x, u, a, m.rho, air)).ravel(), z,
+                                       rtol=1e-12, atol=1e-12, err_msg=str(flip))
+            for g, h in zip(general["wrench"](x, u, z, a, m.rho, air), f["wrench"](x, u, z, a, m.rho, air)):
+                np.testing.assert_allclose(np.array(h), np.array(g), rtol=1e-12, atol=1e-9, err_msg=str(flip))
+
+
+def test_a_model_option_is_in_the_plants_key_a_coefficient_is_not():
+    a = system.aero_vector()
+    key = system.Plant.of("inelastic", a).key()
+    assert system.Plant.of("inelastic", _option(a, "mr_lift_slope", 6.1)).key() == key
+    assert system.Plant.of("inelastic", _option(a, "tail_wake_model", 1.0)).key() != key
+    assert system.Plant("inelastic").key() == "cables=inelastic"   # the general plant: options as inputs
+
+
+def test_a_flight_refuses_data_with_other_model_options_than_its_compiled_plant():
+    """The compiled step ignores the option entries of its data vectors: a setup whose data
+    disagree with its plant would fly other equations than it says, so fly() refuses it."""
+    from twinlift import mission as mission_mod
+    setup = Mission.from_yaml(EX / "paper_mission.yaml", [*HOVER, "mission.end_time_s=1"]).prepare()
+    setup.a = _option(setup.a, "tail_wake_model", 1.0)
+    with pytest.raises(ValueError, match="tail_wake_model = 1 .the plant's: 0."):
+        mission_mod.fly(setup)

@@ -39,6 +39,9 @@ flags by a detached background process (``python -m twinlift.compiled``: niced, 
 compiler at a time, under the library's lock) that installs the library for the next runs
 and removes its build folder. TWINLIFT_TIERED=0, explicit flags or TWINLIFT_CFLAGS turn it
 off. Both tiers do the same IEEE operations (no fused multiply-adds), so their results agree.
+
+``compile_cached(..., meanwhile=fn)``: the caller's own work (the trim) done once the first
+compiler has started, so that its time hides in the compile's; called once in any case.
 """
 
 from __future__ import annotations
@@ -78,6 +81,23 @@ checkpoint: Callable[[], None] = _no_checkpoint
 #: called when a build has started its last compiler and only waits (the command line
 #: imports the writers' modules meanwhile: cli.common.Preload)
 waiting: Callable[[], None] = _no_checkpoint
+
+
+class _Once:
+    """A zero-argument callable run at most once (compile_cached's `meanwhile`)."""
+
+    def __init__(self, fn: Callable[[], None] | None):
+        self.fn = fn
+        self.error: BaseException | None = None  # what it raised: the caller's, not the build's
+
+    def __call__(self) -> None:
+        fn, self.fn = self.fn, None
+        if fn is not None:
+            try:
+                fn()
+            except BaseException as exc:
+                self.error = exc
+                raise
 
 #: optimisation flags (TWINLIFT_CFLAGS overrides them); PORTABLE_OPT is the fallback
 DEFAULT_OPT = ("-O1", "-march=native", "-ffp-contract=off")
@@ -355,11 +375,12 @@ class _Jobs:
         self.running = []
 
 
-def _compile_objects(cc: str, flags: tuple, sources, tmp: Path) -> list[Path]:
+def _compile_objects(cc: str, flags: tuple, sources, tmp: Path, meanwhile=None) -> list[Path]:
     """Object files of the C sources, compiled in parallel (one process per core).
 
     sources: paths, or callables that write a source and return its path (called one at a
-    time, each while the compiler works on the earlier ones)."""
+    time, each while the compiler works on the earlier ones); meanwhile: other work of
+    this process, done once the first compiler has started."""
     opt = [fl for fl in flags if fl not in ("-shared",)]
     made: list[Path] = []
     jobs_ = _Jobs(tmp)
@@ -375,6 +396,8 @@ def _compile_objects(cc: str, flags: tuple, sources, tmp: Path) -> list[Path]:
                 src = src() if callable(src) else src
                 made.append(src)
                 start(src, opt)
+                if meanwhile is not None:
+                    meanwhile()
             waiting()
             jobs_.wait()
         except subprocess.CalledProcessError:
@@ -423,8 +446,9 @@ def _clear_stale_builds(folder: Path) -> None:
 
 
 def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand: bool = True,
-           then: tuple | None = None) -> int | None:
+           then: tuple | None = None, meanwhile=None) -> int | None:
     """Generate, compile and link `built` (a Function or Parts) into lib, with its record.
+    meanwhile: work done while the first compiler runs (compile_cached).
 
     then: (lib, key, flags) of a second build of the same C sources, started in the
     background once lib is installed (tiered compile); returns its process id (None if it
@@ -448,7 +472,7 @@ def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand:
                     sources.append(_codegen(f, tmp, f.name()))
                     return sources[-1]
                 return write
-            objs = _compile_objects(cc, flags, [writer(p) for p in built.parts], tmp)
+            objs = _compile_objects(cc, flags, [writer(p) for p in built.parts], tmp, meanwhile)
             # the glue calls the parts as externals: each part linked alone, loaded for its
             # signature, then everything linked into one library
             exts = []
@@ -465,7 +489,7 @@ def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand:
         else:
             f = prepared(built) if expand else built
             sources.append(_codegen(f, tmp, name))
-            objs = _compile_objects(cc, flags, sources, tmp)
+            objs = _compile_objects(cc, flags, sources, tmp, meanwhile)
         out = tmp / lib.name
         _link(cc, objs, out, tmp)
         _install_library(out, lib, name, key, flags)  # atomic: a half-written library is never picked up
@@ -617,7 +641,7 @@ def library_path(name: str, recipe_key: str, cc: str, flags: tuple) -> tuple[Pat
     return cache_dir() / f"{name}_{key}.so", key
 
 
-def compile_cached(name: str, recipe_key: str, build, flags=None, tiered: bool = False):
+def compile_cached(name: str, recipe_key: str, build, flags=None, tiered: bool = False, meanwhile=None):
     """Like compiling build(), but keyed without building it: the key is recipe_key (what
     determines the function: its options and structure) with source_key(), so a cache hit
     loads the library and never builds the CasADi graph. build() (a Function or Parts) is
@@ -625,7 +649,19 @@ def compile_cached(name: str, recipe_key: str, build, flags=None, tiered: bool =
     glue over the parts as they are).
 
     tiered: on a miss, build at -O0 first and the default flags in the background (module
-    docstring); a -O0 library already built is used until the other one is installed."""
+    docstring); a -O0 library already built is used until the other one is installed.
+
+    meanwhile: other work of the caller (a zero-argument callable, e.g. the trim), done
+    once in any case: on a miss while the first compiler runs (its time is then hidden in
+    the compile's), else before returning. An exception it raises ends the build (its
+    compilers and build folder) and propagates."""
+    once = _Once(meanwhile)
+    f = _compile_cached(name, recipe_key, build, flags, tiered, once)
+    once()
+    return f
+
+
+def _compile_cached(name, recipe_key, build, flags, tiered, meanwhile):
     cc = compiler()
     if cc is None:
         reason = "no C compiler found (cc, gcc or clang)" if os.environ.get("TWINLIFT_JIT", "1") != "0" \
@@ -643,29 +679,30 @@ def compile_cached(name: str, recipe_key: str, build, flags=None, tiered: bool =
         LOG.hits.append((name, time.perf_counter() - t0))
         return f
     if tiered and flags == FLAGS and tiering():
-        return _tiered(name, recipe_key, build, cc, lib, key, t0)
+        return _tiered(name, recipe_key, build, cc, lib, key, t0, meanwhile)
     with _build_lock(lib):
         f = _load(lib, name, key)  # built by another process while this one waited
         if f is not None:
             LOG.hits.append((name, time.perf_counter() - t0))
             return f
-        return _build_and_load(build, name, cc, flags, lib, key, t0)
+        return _build_and_load(build, name, cc, flags, lib, key, t0, meanwhile=meanwhile)
 
 
-def _tiered(name, recipe_key, build, cc, lib, key, t0):
+def _tiered(name, recipe_key, build, cc, lib, key, t0, meanwhile):
     """compile_cached's first tier: the -O0 library (built now if missing), with the build
     of lib (the default flags) in the background unless one runs already."""
     lib0, key0 = library_path(name, recipe_key, cc, TIER0_FLAGS)
     with _build_lock(lib0):
         f = _load(lib0, name, key0)
         if f is None:
-            return _build_and_load(build, name, cc, TIER0_FLAGS, lib0, key0, t0, then=(lib, key, FLAGS))
+            return _build_and_load(build, name, cc, TIER0_FLAGS, lib0, key0, t0, then=(lib, key, FLAGS),
+                                   meanwhile=meanwhile)
     # the -O0 library is there: the other one is being built, or its build was lost
     if not _lock_busy(lib) and _load(lib, name, key) is None:
         restarted = lib0.with_name(lib0.name + ".restarted")
         if restarted.exists():  # lost twice: build it here, where a failure is reported
             with _build_lock(lib):
-                return _build_and_load(build, name, cc, FLAGS, lib, key, t0)
+                return _build_and_load(build, name, cc, FLAGS, lib, key, t0, meanwhile=meanwhile)
         try:
             restarted.touch()
         except OSError:
@@ -690,12 +727,14 @@ def _sources_only(built, name, cc, lib, key) -> int | None:
         _record_path(lib0).unlink(missing_ok=True)
 
 
-def _build_and_load(build, name, cc, flags, lib, key, t0, then=None):
+def _build_and_load(build, name, cc, flags, lib, key, t0, then=None, meanwhile=None):
     built = build()
     checkpoint()
     try:
-        pid = _build(built, name, cc, flags, lib, key, then=then)
+        pid = _build(built, name, cc, flags, lib, key, then=then, meanwhile=meanwhile)
     except (OSError, subprocess.CalledProcessError) as exc:
+        if meanwhile is not None and exc is meanwhile.error:
+            raise
         detail = getattr(exc, "stderr", b"") or b""
         text = " ".join(detail.decode(errors="replace").split())[:160] if isinstance(detail, bytes) else ""
         reason = f"compilation failed ({type(exc).__name__}{': ' + text if text else ''})"

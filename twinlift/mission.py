@@ -103,7 +103,9 @@ class Mission:
     # ------------------------------------------------------------ the model it defines
     @property
     def plant(self) -> system.Plant:
-        return system.Plant(cables=self.config.system.cables)
+        """The structure: the cable model and the UH-60 model options of the data
+        (system.Plant.of; the other data are run-time inputs)."""
+        return system.Plant.of(self.config.system.cables, self.aero)
 
     @property
     def parameters(self) -> dict:
@@ -194,14 +196,23 @@ class Mission:
 
         tiered: if the step is not compiled yet, fly on a quick -O0 build while the -O1
         library is built in the background for the next runs (twinlift.compiled; a
-        campaign passes False: its many flights want the faster code at once)."""
+        campaign passes False: its many flights want the faster code at once).
+
+        On a cold cache the trim is done while the compiler works on the control law (the
+        step's largest part), so its time is hidden; a trim that fails then ends the
+        compile (nothing is installed) and raises TrimError as before."""
         t0 = time.perf_counter()
         c = self.config
-        tr = self.trim()
-        trim_seconds = time.perf_counter() - t0
         m = c.mission
+        done = {}
+
+        def trim():  # while the step compiles, if it does
+            t = time.perf_counter()
+            done["trim"] = self.trim()
+            done["seconds"] = time.perf_counter() - t
         stepper = simulate.Stepper(self.plant, scheme=m.integrator, flapping=m.plant_flapping,
-                                   design=m.controller_rotor, jit=jit, tiered=tiered)
+                                   design=m.controller_rotor, jit=jit, tiered=tiered, meanwhile=trim)
+        tr, trim_seconds = done["trim"], done["seconds"]
         y_trim = np.array(model.fn("outputs")(tr.x[:signals.NX1])).ravel()
         gains = named_gains(c)
         lo, hi = self.limits
@@ -522,6 +533,8 @@ def fly(setup: Setup, sinks=(), path: str = "fused", progress=None, stop_flag=No
     m4 = setup.P["m4"]
     run = st.run_fused if path == "fused" else st.run_steps
     const = setup.constants()
+    st.plant.check(setup.a, "the plant's aerodynamic data (setup.a)")
+    st.plant.check(setup.ac, "the controller's aerodynamic data (setup.ac)")
     last_good, t_good = s[:signals.NX].copy(), 0.0  # the trim: good by construction
     rows = 0
 

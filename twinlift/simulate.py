@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import functools
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -76,7 +76,8 @@ def step_name(plant: system.Plant, scheme: str, flapping: str, design: str, outp
 
 
 @functools.lru_cache(maxsize=8)
-def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str = "control_law") -> ca.Function:
+def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str = "control_law",
+                options: tuple | None = None) -> ca.Function:
     """SX function of steps 1-3: (x, u_prev, xi, cmd, air_c, pc, ac, rho, c) -> (u, u_in,
     u_out, d_delta, y, y', v, f*, D, saturated).
 
@@ -95,13 +96,15 @@ def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str 
 
     outputs "paper" are Eq. 50 (y = C1 x1, with the generated grad_x1(E x2)); "attachment"
     replaces the helicopter c.g.s by their attachment points (controller.hold_outputs),
-    for the trim's hold loop.
+    for the trim's hold loop. options: the model options of the controller's model
+    (system.Plant.options; None: run-time inputs).
     """
     if outputs not in OUTPUT_SETS:
         raise ValueError(f"outputs must be one of {OUTPUT_SETS}, got {outputs!r}")
     if design not in DESIGNS:
         raise ValueError(f"design must be one of {DESIGNS}, got {design!r}")
-    f = system.functions(system.Plant(cables="inelastic"))
+    law_plant = system.Plant(cables="inelastic", options=options)
+    f = system.functions(law_plant)
     x = ca.SX.sym("x", signals.NX)
     u_prev = ca.SX.sym("u_prev", signals.NU)
     xi = ca.SX.sym("xi", signals.NY)
@@ -117,7 +120,7 @@ def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str 
         M, r0, S = f["affine"](x, z, pc, ac, rho, air_c)
     else:
         M, r0, S = f["affine_qs"](x, u_prev, pc, ac, rho, air_c)
-    L, _ = uh60.mixing(system.aero_tables(ac)[0])
+    L, _ = uh60.mixing(system.aero_tables(law_plant.aero(ac))[0])
     R = system.body_rotations(x[:signals.NX1])
     u_in, dd = sas.u_in(x, R[0], R[1], k["sas_trim"], k["u_trim"], L, k["sas_gains"], k["sas_authority"])
     r_tilde = r0 + ca.mtimes(S, u_in)
@@ -235,7 +238,7 @@ def step_parts(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
                            list(STEP_INPUTS), ["s_next", "out"])
 
     # the largest part first: its compiler starts while the others are built
-    return compiled.Parts([lambda: control_law(design, outputs, name=f"{name}_law"),
+    return compiled.Parts([lambda: control_law(design, outputs, name=f"{name}_law", options=plant.options),
                            lambda: plant_first_stage(plant, flapping, name=f"{name}_first"),
                            lambda: plant_rest(plant, scheme, flapping, name=f"{name}_rest")], glue)
 
@@ -261,6 +264,8 @@ class Stepper:
     jit: bool = True
     step: object = None  # a step function to use as it is (benchmarks); default: compiled
     tiered: bool = False  # a cold compile flies on -O0 while -O1 is built (twinlift.compiled)
+    #: other work of the caller done while the step compiles (e.g. the trim), once in any case
+    meanwhile: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         t0 = time.perf_counter()
@@ -271,13 +276,23 @@ class Stepper:
         # Only the step is compiled; the fused form maps the compiled step over a chunk in
         # CasADi's own loop (mapaccum), so a chunk is one call from Python. A cache hit
         # loads the compiled step without building its graph.
-        if self.step is not None:
-            pass
-        elif self.jit:
-            self.step = compiled.compile_cached(name, self.plant.key(), build, tiered=self.tiered)
+        spent = [0.0]
+
+        def meanwhile():
+            if self.meanwhile is not None:
+                t = time.perf_counter()
+                self.meanwhile()
+                spent[0] = time.perf_counter() - t
+        if self.jit and self.step is None:
+            self.step = compiled.compile_cached(name, self.plant.key(), build, tiered=self.tiered,
+                                                meanwhile=meanwhile)
         else:
-            self.step = step_function(self.plant, self.scheme, self.flapping, self.design, self.outputs)
-        self.compile_seconds = time.perf_counter() - t0  # about 0 but for a cache miss
+            if self.step is None:
+                self.step = step_function(self.plant, self.scheme, self.flapping, self.design, self.outputs)
+            meanwhile()
+        self.meanwhile = None
+        # the time the step cost beyond the meanwhile work: about 0 but for a cache miss
+        self.compile_seconds = time.perf_counter() - t0 - spent[0]
         K = self.chunk
         ins = {"s": ca.MX.sym("s0", NS), "cmd": ca.MX.sym("cmds", NCMD, K),
                "air": ca.MX.sym("airs", signals.AIR.size, K)}

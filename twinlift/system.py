@@ -46,6 +46,7 @@ NP = len(signals.PARAMS)
 AERO = signals.Layout([("uh60", tuple(uh60.describe_params())), ("load", tuple(load.load_params())),
                        ("bar", tuple(bar.bar_params()))])
 NA = AERO.size
+_OPTION_INDEX = {n: AERO.names.index(n) for n in uh60.MODEL_OPTIONS}
 
 
 def aero_vector(uh60_data: dict | None = None, load_data: dict | None = None,
@@ -75,13 +76,50 @@ def body_rotations(x1):
 class Plant:
     """The structure of the system: what changes the equations, not the numbers.
 
-    cables: "inelastic" (the paper's results) or "elastic" (Eq. 29)."""
+    cables: "inelastic" (the paper's results) or "elastic" (Eq. 29).
+    options: ((name, value), ...) of the UH-60 model options (uh60.MODEL_OPTIONS: entries
+    of the aerodynamic data that choose between equations), folded into the functions
+    built for this plant: the entries of an aerodynamic data vector `a` at these places
+    are then ignored (:meth:`check` refuses a vector that disagrees). None (default): the
+    options are run-time inputs like every other entry (correct for any `a`, slower).
+    A mission's plant has its options (:meth:`of`)."""
 
     cables: str = "inelastic"
+    options: tuple | None = None
+
+    @classmethod
+    def of(cls, cables: str, a) -> "Plant":
+        """The plant with the model options of the aerodynamic data vector `a` (AERO)."""
+        a = np.asarray(a, float).ravel()
+        return cls(cables, tuple((n, float(a[_OPTION_INDEX[n]])) for n in uh60.MODEL_OPTIONS))
 
     def key(self) -> str:
         """What the compiled code depends on besides its options (the compile cache key)."""
-        return f"cables={self.cables}"
+        if self.options is None:
+            return f"cables={self.cables}"
+        return f"cables={self.cables};" + ",".join(f"{n}={v!r}" for n, v in self.options)
+
+    def aero(self, a):
+        """The aerodynamic data vector `a` (symbolic) with the options' entries replaced by
+        this plant's values (unchanged when options is None)."""
+        if self.options is None:
+            return a
+        b = (ca.MX if isinstance(a, ca.MX) else ca.SX)(a)  # a copy: the caller's symbol stays as it is
+        for n, v in self.options:
+            b[_OPTION_INDEX[n]] = v
+        return b
+
+    def check(self, a, what: str = "the aerodynamic data") -> None:
+        """Raise ValueError if the numeric vector `a` has other model options than this plant
+        (its functions would silently ignore them)."""
+        if self.options is None:
+            return
+        a = np.asarray(a, float).ravel()
+        wrong = [f"{n} = {a[_OPTION_INDEX[n]]:g} (the plant's: {v:g})" for n, v in self.options
+                 if a[_OPTION_INDEX[n]] != v]
+        if wrong:
+            raise ValueError(f"{what} has other model options than the plant built for them: "
+                             f"{'; '.join(wrong)}; build the plant with system.Plant.of(cables, a)")
 
 
 def _symbols():
@@ -151,18 +189,19 @@ class _Functions:
 
     def _rotor_state(self):
         x, u, _, _, a, rho, air = _symbols()
-        return ca.Function("rotor_state", [x, u, a, rho, air], [rotor_state_expr(x, u, a, rho, air)],
+        ae = self.plant.aero(a)
+        return ca.Function("rotor_state", [x, u, a, rho, air], [rotor_state_expr(x, u, ae, rho, air)],
                            ["x", "u", "a", "rho", "air"], ["z"])
 
     def _wrench(self):
         x, u, z, _, a, rho, air = _symbols()
-        w, power = wrench_expr(x, u, z, a, rho, air)
+        w, power = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
         return ca.Function("wrench", [x, u, z, a, rho, air], [w, power],
                            ["x", "u", "z", "a", "rho", "air"], ["w", "power"])
 
     def _affine(self):
         x, u, z, p, a, rho, air = _symbols()
-        w, _ = wrench_expr(x, u, z, a, rho, air)
+        w, _ = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
         r_u = model.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
         M = model.fn("M", self.plant.cables)(x[:signals.NX1], p)
         S = ca.jacobian(r_u, u)
@@ -173,8 +212,9 @@ class _Functions:
     def _affine_qs(self):
         # Eq. 38 with the quasi-steady rotor state of Eq. 39 substituted, linearized about u
         x, u, _, p, a, rho, air = _symbols()
-        zs = rotor_state_expr(x, u, a, rho, air)
-        w, _ = wrench_expr(x, u, zs, a, rho, air)
+        ae = self.plant.aero(a)
+        zs = rotor_state_expr(x, u, ae, rho, air)
+        w, _ = wrench_expr(x, u, zs, ae, rho, air)
         r_qs = model.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
         M = model.fn("M", self.plant.cables)(x[:signals.NX1], p)
         S_qs = ca.jacobian(r_qs, u)
@@ -184,15 +224,16 @@ class _Functions:
 
     def _accel(self):
         x, u, z, p, a, rho, air = _symbols()
-        w, _ = wrench_expr(x, u, z, a, rho, air)
+        w, _ = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
         x2dot, T = model.accelerations(x, w, p, self.plant.cables)
         return ca.Function("accel", [x, u, z, p, a, rho, air], [x2dot, T],
                            ["x", "u", "z", "p", "a", "rho", "air"], ["x2dot", "T"])
 
     def _xdot(self):
         x, u, _, p, a, rho, air = _symbols()
-        zs = rotor_state_expr(x, u, a, rho, air)
-        w, _ = wrench_expr(x, u, zs, a, rho, air)
+        ae = self.plant.aero(a)
+        zs = rotor_state_expr(x, u, ae, rho, air)
+        w, _ = wrench_expr(x, u, zs, ae, rho, air)
         xd, T = model.xdot_expr(x, w, p, self.plant.cables)
         return ca.Function("xdot", [x, u, p, a, rho, air], [xd, T, zs],
                            ["x", "u", "p", "a", "rho", "air"], ["xdot", "T", "z"])
@@ -227,6 +268,7 @@ def evaluate(plant: Plant, x, u, mb: dict, aero=None, rho: float = 0.0023769, z=
     f = functions(plant)
     p = mb_params.vector(mb, plant.cables)
     a = aero_vector() if aero is None else np.asarray(aero, float)
+    plant.check(a)
     air = still_air() if air is None else np.asarray(air, float)
     if z is None:
         xd, T, zz = f["xdot"](x, u, p, a, rho, air)

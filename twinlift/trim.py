@@ -226,6 +226,7 @@ def trim(plant: system.Plant, mb: dict, rho: float, load_position=(0.0, 0.0, 0.0
     (rad; default 0, or the track when flying)."""
     _finite_params(mb, rho)
     a = system.aero_vector() if aero is None else np.asarray(aero, float)
+    plant.check(a)
     wind = system.still_air() if wind is None else np.asarray(wind, float)
     velocity = np.asarray(velocity, float)
     base = _trim_eq59(plant, mb, rho, load_position, psi_bar, guess, tol, limits, a)
@@ -498,6 +499,7 @@ def settle(plant: system.Plant, mb: dict, rho: float, start: TwinTrim, ctrl_vect
     stepper = simulate.Stepper(plant, scheme="paper", flapping="lagged", jit=jit)
     p = mb_params.vector(mb, plant.cables)
     a = system.aero_vector() if aero is None else np.asarray(aero, float)
+    plant.check(a)
     att0 = start.attitudes
     x0 = configuration.hover_state(mb, attitudes=((att0[0], att0[1]), (att0[2], att0[3])),
                                    load_position=load_position, psi_bar=psi_bar)

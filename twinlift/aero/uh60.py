@@ -43,6 +43,11 @@ from .controls import blade_to_stick, control_limits, mixing, pba_steady, stick_
 UH60_YAML = Path(__file__).resolve().parent / "data" / "uh60.yaml"
 RESOURCE = "twinlift.aero:data/uh60.yaml"
 
+#: entries of data/uh60.yaml that choose between equations (0 or 1), not numbers: a plant's
+#: values of these are part of its structure (twinlift.system.Plant.options), folded into its
+#: compiled code like the cable model; changing one compiles once (docs/performance.md)
+MODEL_OPTIONS = ("tail_wake_model", "wake_far_field", "tr_coning_option", "kappa_in_inflow", "emp_resolution")
+
 Z_NAMES = [
     "a0",        # main-rotor coning, rad
     "a1",        # main-rotor longitudinal flapping, shaft axes, + aft tilt, rad

@@ -108,12 +108,15 @@ def _install_pool() -> None:
             out = getattr(_local, "checked_out", None)
             if out is None or kwargs.get("step") is not None:
                 return original(*args, **kwargs)
+            meanwhile = kwargs.pop("meanwhile", None)  # the caller's work (the trim): not the step's
             key = repr((args, sorted(kwargs.items())))
             with _lock:
                 free = _steppers.setdefault(key, [])
                 s = free.pop() if free else None
             if s is None:
-                s = original(*args, **kwargs)
+                s = original(*args, meanwhile=meanwhile, **kwargs)
+            elif meanwhile is not None:
+                meanwhile()
             out.append((key, s))
             return s
         pooled_stepper.original = original

@@ -174,7 +174,14 @@ class Aero(_Strict):
     @field_validator("uh60", "load", "bar")
     @classmethod
     def _names(cls, v, info):
-        return _check_names(v, aero_names(info.field_name), f"twinlift/aero/data/{info.field_name}.yaml")
+        v = _check_names(v, aero_names(info.field_name), f"twinlift/aero/data/{info.field_name}.yaml")
+        if info.field_name == "uh60":
+            from ..aero.uh60 import MODEL_OPTIONS
+            for k in MODEL_OPTIONS:
+                if k in v and v[k] not in (0, 1):
+                    raise At((k,), f"expected 0 or 1 (a model option: it chooses between equations; "
+                                   f"twinlift/aero/data/uh60.yaml), got {show(v[k])}")
+        return v
 
 
 class System(_Strict):
