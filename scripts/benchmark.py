@@ -13,7 +13,8 @@
   numbers  every number is a run-time input: a run with a never-used load coefficient, a
            never-used wind and a new turbulence seed (fresh processes, no compile), against
            a warm run; and the flight with the data folded into the compiled code as
-           constants against the flight with them as inputs (the cost of inputs)
+           constants against the flight with them as inputs (the cost of inputs: best
+           against best, and the median of interleaved pairs' ratios)
   recipe   the compile flags: -O1 (the default) against -O3, compile time and flight
   campaign samples per minute of the paper's mission on the embedded Dask cluster, 1 and 2
            workers, against the ideal (cores / single-flight time)
@@ -225,17 +226,26 @@ def section_numbers(args, R):
     folded = compiled.compile_cached(name, "folded:" + json.dumps([list(map(float, setup.a[:5]))]),
                                      lambda: compiled.Parts(folded_parts(), lambda p: _rename(parts.glue(p), name)))
     setup_f = mission.Setup(**{**setup.__dict__, "stepper": simulate.Stepper(setup.plant, step=folded)})
+    # interleaved pairs, the order alternating: on a shared machine the two flights of a pair
+    # meet about the same load, so the median of the pairs' ratios is the steadier figure
     t_in, t_f = [], []
-    for _ in range(args.repeat * 2):
-        t_in.append(mission.fly(setup).wall_seconds)
-        t_f.append(mission.fly(setup_f).wall_seconds)
+    for k in range(args.repeat * 4):
+        pair = [(t_in, setup), (t_f, setup_f)]
+        for out, st in (pair if k % 2 == 0 else pair[::-1]):
+            out.append(mission.fly(st).wall_seconds)
+    ratios = sorted(x / y for x, y in zip(t_in, t_f))
+    median = ratios[len(ratios) // 2] if len(ratios) % 2 else 0.5 * sum(ratios[len(ratios) // 2 - 1:][:2])
     a, b = mission.fly(setup), mission.fly(setup_f)
     diff = float(np.abs(a.data - b.data).max())
     line("flight, the data as run-time inputs (the default)", s(best(t_in)))
     line("flight, the data folded into the compiled code as constants", s(best(t_f)),
-         f"inputs cost {100 * (best(t_in) / best(t_f) - 1):+.1f} %; largest difference {diff:.1e}")
+         f"inputs cost {100 * (best(t_in) / best(t_f) - 1):+.1f} % (best against best); "
+         f"largest difference {diff:.1e}")
+    line(f"  the same, median of {len(ratios)} interleaved pairs' ratios", f"{100 * (median - 1):+.1f} %",
+         f"(quartiles {100 * (ratios[len(ratios) // 4] - 1):+.1f} to {100 * (ratios[3 * len(ratios) // 4] - 1):+.1f} %)")
     R["numbers"].update({"flight_inputs_s": best(t_in), "flight_folded_s": best(t_f),
-                         "inputs_cost_pct": 100 * (best(t_in) / best(t_f) - 1)})
+                         "inputs_cost_pct": 100 * (best(t_in) / best(t_f) - 1),
+                         "inputs_cost_median_pct": 100 * (median - 1)})
 
 
 def _rename(f, name):
