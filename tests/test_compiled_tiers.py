@@ -189,3 +189,20 @@ def test_an_error_in_meanwhile_ends_the_build_and_is_not_taken_for_a_compile_fai
         compiled.compile_cached("tier_probe", "probe", _parts, meanwhile=trim)
     assert got.value is error                        # not a VM fallback with a "compilation failed"
     assert compiled.LOG.fallbacks == [] and not lib1.exists() and not list(cache.glob(".build-*"))
+
+
+def test_a_run_during_the_background_build_flies_on_O0_with_a_notice_and_restarts_nothing(
+        tiered, monkeypatch, caplog):
+    """A notebook's second run right after a cold one: the background build still waits
+    for this process (delay_s) but already holds the -O1 library's lock, so the -O0
+    library is used again and the build is not taken for lost (no second build, no marker)."""
+    cache, lib0, lib1, loaded = tiered
+    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 6.0)
+    compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+    assert _wait_for(lambda: compiled._lock_busy(lib1), 4.0)    # taken before its wait ends
+    with caplog.at_level("WARNING", logger="twinlift"):
+        compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+    assert loaded == [lib0, lib0] and len(compiled.LOG.tier0) == 1
+    assert not lib0.with_name(lib0.name + ".restarted").exists()
+    assert any("flying on the quick -O0 build" in r.getMessage() for r in caplog.records)
+    assert _wait_for(lambda: lib1.exists() and not list(cache.glob(".build-*")), 60)

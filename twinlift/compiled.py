@@ -566,8 +566,10 @@ def _background_main(folder: Path) -> int:
         (folder / ".owner").write_text(f"{os.getpid()}\n")
         spec = json.loads((folder / "spec.json").read_text())
         lib = Path(spec["lib"])
-        _wait_for_exit(int(spec["after_pid"]), float(spec["delay_s"]))
+        # the lock first: while this waits, a run that needs lib sees its build under way
+        # and flies on the -O0 library, instead of taking the build for lost and restarting it
         with _build_lock(lib):
+            _wait_for_exit(int(spec["after_pid"]), float(spec["delay_s"]))
             if _verified(lib, spec["name"], spec["key"]) is None:
                 return 0  # another process built it meanwhile
             flags = tuple(spec["flags"])
@@ -711,6 +713,9 @@ def _tiered(name, recipe_key, build, cc, lib, key, t0, meanwhile):
         checkpoint()
         pid = _sources_only(built, name, cc, lib, key)
         LOG.tier0.append((name, lib, pid))
+    else:
+        notice(f"twinlift: {name}: flying on the quick -O0 build; the optimized build (-O1) is still "
+               "running in the background for the next runs")
     LOG.hits.append((name, time.perf_counter() - t0))
     return f
 
