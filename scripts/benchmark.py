@@ -32,6 +32,7 @@ import argparse
 import json
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -233,8 +234,8 @@ def section_numbers(args, R):
         pair = [(t_in, setup), (t_f, setup_f)]
         for out, st in (pair if k % 2 == 0 else pair[::-1]):
             out.append(mission.fly(st).wall_seconds)
-    ratios = sorted(x / y for x, y in zip(t_in, t_f))
-    median = ratios[len(ratios) // 2] if len(ratios) % 2 else 0.5 * sum(ratios[len(ratios) // 2 - 1:][:2])
+    ratios = [x / y for x, y in zip(t_in, t_f)]
+    q1, median, q3 = statistics.quantiles(ratios, n=4)
     a, b = mission.fly(setup), mission.fly(setup_f)
     diff = float(np.abs(a.data - b.data).max())
     line("flight, the data as run-time inputs (the default)", s(best(t_in)))
@@ -242,7 +243,7 @@ def section_numbers(args, R):
          f"inputs cost {100 * (best(t_in) / best(t_f) - 1):+.1f} % (best against best); "
          f"largest difference {diff:.1e}")
     line(f"  the same, median of {len(ratios)} interleaved pairs' ratios", f"{100 * (median - 1):+.1f} %",
-         f"(quartiles {100 * (ratios[len(ratios) // 4] - 1):+.1f} to {100 * (ratios[3 * len(ratios) // 4] - 1):+.1f} %)")
+         f"(quartiles {100 * (q1 - 1):+.1f} to {100 * (q3 - 1):+.1f} %)")
     R["numbers"].update({"flight_inputs_s": best(t_in), "flight_folded_s": best(t_f),
                          "inputs_cost_pct": 100 * (best(t_in) / best(t_f) - 1),
                          "inputs_cost_median_pct": 100 * (median - 1)})

@@ -206,3 +206,20 @@ def test_a_run_during_the_background_build_flies_on_O0_with_a_notice_and_restart
     assert not lib0.with_name(lib0.name + ".restarted").exists()
     assert any("flying on the quick -O0 build" in r.getMessage() for r in caplog.records)
     assert _wait_for(lambda: lib1.exists() and not list(cache.glob(".build-*")), 60)
+
+
+def test_a_library_installed_while_the_O0_one_was_loaded_is_used_at_once(tiered, caplog):
+    """compile_cached found no -O1 library, took the -O0 one, and by then the background had
+    installed the -O1 library: that one is returned, with no "still running" notice."""
+    cache, lib0, lib1, loaded = tiered
+    compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
+    assert _wait_for(lambda: lib1.exists() and not list(cache.glob(".build-*")), 60)
+    cc = compiled.compiler()
+    _, key1 = compiled.library_path("tier_probe", "probe", cc, compiled.FLAGS)
+    with caplog.at_level("WARNING", logger="twinlift"):
+        f = compiled._tiered("tier_probe", "probe", _parts, cc, lib1, key1, time.perf_counter(), None)
+    assert loaded[-2:] == [lib0, lib1] and len(compiled.LOG.tier0) == 1
+    assert not any("still running" in r.getMessage() for r in caplog.records)
+    x = [0.3, -1.2, 2.5]
+    np.testing.assert_array_equal(np.array(f(x)).ravel(), np.array(compiled.compile_cached(
+        "tier_probe", "probe", _parts)(x)).ravel())

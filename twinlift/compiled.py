@@ -82,23 +82,6 @@ checkpoint: Callable[[], None] = _no_checkpoint
 #: imports the writers' modules meanwhile: cli.common.Preload)
 waiting: Callable[[], None] = _no_checkpoint
 
-
-class _Once:
-    """A zero-argument callable run at most once (compile_cached's `meanwhile`)."""
-
-    def __init__(self, fn: Callable[[], None] | None):
-        self.fn = fn
-        self.error: BaseException | None = None  # what it raised: the caller's, not the build's
-
-    def __call__(self) -> None:
-        fn, self.fn = self.fn, None
-        if fn is not None:
-            try:
-                fn()
-            except BaseException as exc:
-                self.error = exc
-                raise
-
 #: optimisation flags (TWINLIFT_CFLAGS overrides them); PORTABLE_OPT is the fallback
 DEFAULT_OPT = ("-O1", "-march=native", "-ffp-contract=off")
 PORTABLE_OPT = ("-O1", "-ffp-contract=off")
@@ -589,11 +572,18 @@ def tiering() -> bool:
     return os.environ.get("TWINLIFT_TIERED", "1") != "0" and os.environ.get("TWINLIFT_CFLAGS") is None
 
 
+def _open_lock(lib: Path) -> int | None:
+    """A descriptor of lib's lock file (created if missing), or None if the cache cannot hold one."""
+    try:
+        return os.open(_lock_path(lib), os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError:
+        return None
+
+
 def _lock_busy(lib: Path) -> bool:
     """True if some process holds lib's build lock now."""
-    try:
-        fd = os.open(_lock_path(lib), os.O_RDWR | os.O_CREAT, 0o644)
-    except OSError:
+    fd = _open_lock(lib)
+    if fd is None:
         return False
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -611,9 +601,8 @@ def _build_lock(lib: Path):
     the lock and calls checkpoint(), so an interrupt is not held up by another process's
     compile. A cache that cannot hold a lock file builds unlocked."""
     lib.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        fd = os.open(_lock_path(lib), os.O_RDWR | os.O_CREAT, 0o644)
-    except OSError:
+    fd = _open_lock(lib)
+    if fd is None:
         yield
         return
     try:
@@ -641,6 +630,23 @@ def library_path(name: str, recipe_key: str, cc: str, flags: tuple) -> tuple[Pat
     """(the cache's library for compile_cached(name, recipe_key, ...), its key)."""
     key = _digest(name, recipe_key, source_key(), ca.__version__, cc, " ".join(flags), RECIPE, flags=flags)
     return cache_dir() / f"{name}_{key}.so", key
+
+
+class _Once:
+    """A zero-argument callable run at most once (compile_cached's `meanwhile`)."""
+
+    def __init__(self, fn: Callable[[], None] | None):
+        self.fn = fn
+        self.error: BaseException | None = None  # what it raised: the caller's, not the build's
+
+    def __call__(self) -> None:
+        fn, self.fn = self.fn, None
+        if fn is not None:
+            try:
+                fn()
+            except BaseException as exc:
+                self.error = exc
+                raise
 
 
 def compile_cached(name: str, recipe_key: str, build, flags=None, tiered: bool = False, meanwhile=None):
@@ -699,23 +705,28 @@ def _tiered(name, recipe_key, build, cc, lib, key, t0, meanwhile):
         if f is None:
             return _build_and_load(build, name, cc, TIER0_FLAGS, lib0, key0, t0, then=(lib, key, FLAGS),
                                    meanwhile=meanwhile)
-    # the -O0 library is there: the other one is being built, or its build was lost
-    if not _lock_busy(lib) and _load(lib, name, key) is None:
-        restarted = lib0.with_name(lib0.name + ".restarted")
-        if restarted.exists():  # lost twice: build it here, where a failure is reported
-            with _build_lock(lib):
-                return _build_and_load(build, name, cc, FLAGS, lib, key, t0, meanwhile=meanwhile)
-        try:
-            restarted.touch()
-        except OSError:
-            pass
-        built = build()
-        checkpoint()
-        pid = _sources_only(built, name, cc, lib, key)
-        LOG.tier0.append((name, lib, pid))
-    else:
+    # the -O0 library is there: the other one is being built, was installed meanwhile, or
+    # its build was lost
+    if _lock_busy(lib):
         notice(f"twinlift: {name}: flying on the quick -O0 build; the optimized build (-O1) is still "
                "running in the background for the next runs")
+    else:
+        f1 = _load(lib, name, key)
+        if f1 is not None:
+            f = f1
+        else:
+            restarted = lib0.with_name(lib0.name + ".restarted")
+            if restarted.exists():  # lost twice: build it here, where a failure is reported
+                with _build_lock(lib):
+                    return _build_and_load(build, name, cc, FLAGS, lib, key, t0, meanwhile=meanwhile)
+            try:
+                restarted.touch()
+            except OSError:
+                pass
+            built = build()
+            checkpoint()
+            pid = _sources_only(built, name, cc, lib, key)
+            LOG.tier0.append((name, lib, pid))
     LOG.hits.append((name, time.perf_counter() - t0))
     return f
 

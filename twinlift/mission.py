@@ -204,15 +204,11 @@ class Mission:
         t0 = time.perf_counter()
         c = self.config
         m = c.mission
-        done = {}
-
-        def trim():  # while the step compiles, if it does
-            t = time.perf_counter()
-            done["trim"] = self.trim()
-            done["seconds"] = time.perf_counter() - t
+        done = []
         stepper = simulate.Stepper(self.plant, scheme=m.integrator, flapping=m.plant_flapping,
-                                   design=m.controller_rotor, jit=jit, tiered=tiered, meanwhile=trim)
-        tr, trim_seconds = done["trim"], done["seconds"]
+                                   design=m.controller_rotor, jit=jit, tiered=tiered,
+                                   meanwhile=lambda: done.append(self.trim()))  # while the step compiles
+        tr, trim_seconds = done[0], stepper.meanwhile_seconds
         y_trim = np.array(model.fn("outputs")(tr.x[:signals.NX1])).ravel()
         gains = named_gains(c)
         lo, hi = self.limits

@@ -264,7 +264,8 @@ class Stepper:
     jit: bool = True
     step: object = None  # a step function to use as it is (benchmarks); default: compiled
     tiered: bool = False  # a cold compile flies on -O0 while -O1 is built (twinlift.compiled)
-    #: other work of the caller done while the step compiles (e.g. the trim), once in any case
+    #: other work of the caller done while the step compiles (e.g. the trim), once in any
+    #: case; its wall time is then meanwhile_seconds
     meanwhile: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
@@ -276,13 +277,13 @@ class Stepper:
         # Only the step is compiled; the fused form maps the compiled step over a chunk in
         # CasADi's own loop (mapaccum), so a chunk is one call from Python. A cache hit
         # loads the compiled step without building its graph.
-        spent = [0.0]
+        self.meanwhile_seconds = 0.0
 
         def meanwhile():
             if self.meanwhile is not None:
                 t = time.perf_counter()
                 self.meanwhile()
-                spent[0] = time.perf_counter() - t
+                self.meanwhile_seconds = time.perf_counter() - t
         if self.jit and self.step is None:
             self.step = compiled.compile_cached(name, self.plant.key(), build, tiered=self.tiered,
                                                 meanwhile=meanwhile)
@@ -292,7 +293,7 @@ class Stepper:
             meanwhile()
         self.meanwhile = None
         # the time the step cost beyond the meanwhile work: about 0 but for a cache miss
-        self.compile_seconds = time.perf_counter() - t0 - spent[0]
+        self.compile_seconds = time.perf_counter() - t0 - self.meanwhile_seconds
         K = self.chunk
         ins = {"s": ca.MX.sym("s0", NS), "cmd": ca.MX.sym("cmds", NCMD, K),
                "air": ca.MX.sym("airs", signals.AIR.size, K)}
