@@ -124,9 +124,43 @@ def test_azimuth_quadrature_is_exact():
         l32 = rotor.loads(kin, *u, a, -0.03, 0.01, rd, RHO, n_az=32)
         assert np.allclose([float(v) for v in l8], [float(v) for v in l32], rtol=1e-12, atol=1e-9)
         f8 = rotor.flapping_system(kin, *u, rd, n_az=8)
-        f32 = rotor.flapping_system(kin, *u, rd, n_az=32)
+        f32 = rotor.flapping_quadrature(kin, *u, rd, n_az=32)
         assert np.allclose(np.array(f8.K), np.array(f32.K), atol=1e-13)
         assert np.allclose(np.array(f8.f0), np.array(f32.f0), atol=1e-13)
+
+
+def test_flapping_closed_form_is_the_quadrature():
+    """rotor.flapping_system (the quadrature expanded once into polynomials) against
+    rotor.flapping_quadrature, the sums it expands, at random motion, controls and rotor
+    constants (pitch-flap coupling, hinge offset, spring, twist): equal to rounding, also as
+    CasADi expressions of symbolic constants, and for another azimuth rule."""
+    rng = np.random.default_rng(11)
+    for n_az in (8, 12):
+        for _ in range(20):
+            kin = rotor.Kinematics(*rng.uniform(-0.4, 0.4, 2), 0.0, *rng.uniform(-0.05, 0.05, 2))
+            u = rng.uniform(-0.3, 0.4, 3)
+            rd = _rd(eps=rng.uniform(0, 0.1), gam=rng.uniform(4, 10), K1=rng.uniform(-0.5, 0.5),
+                     p2=rng.uniform(1, 1.3), hs=rng.uniform(1, 1.1), wg=rng.uniform(0, 0.01), twist=rng.uniform(-0.4, 0))
+            fc, fq = rotor.flapping_system(kin, *u, rd, n_az=n_az), rotor.flapping_quadrature(kin, *u, rd, n_az=n_az)
+            for x, y in zip(fc, fq):
+                x, y = np.array(ca.DM(ca.vertcat(*x) if isinstance(x, tuple) else x)), np.array(
+                    ca.DM(ca.vertcat(*y) if isinstance(y, tuple) else y))
+                assert np.allclose(x, y, rtol=1e-13, atol=1e-14)
+    # symbolic constants: one CasADi function of both forms
+    ks = [ca.SX.sym(n) for n in ("mux", "muy", "pb", "qb")]
+    us = [ca.SX.sym(n) for n in ("th0", "A1", "B1")]
+    rs = rotor.RotorData(*[ca.SX.sym(n) for n in rotor.RotorData._fields])
+    kin = rotor.Kinematics(ks[0], ks[1], 0.0, ks[2], ks[3])
+
+    def flat(fs):
+        return ca.vertcat(ca.vec(fs.K), fs.f0, fs.fl, fs.t0, fs.tl, *fs.ta)
+    f = ca.Function("f", [ca.vertcat(*ks, *us, *rs)], [flat(rotor.flapping_system(kin, *us, rs)),
+                                                       flat(rotor.flapping_quadrature(kin, *us, rs))])
+    for _ in range(20):
+        v = np.concatenate([rng.uniform(-0.4, 0.4, 4), rng.uniform(-0.3, 0.4, 3), np.array(_rd(
+            eps=0.05, gam=8.0, K1=0.3, p2=1.07, hs=1.05, wg=0.004, twist=-0.3)) * rng.uniform(0.5, 1.5, 15)])
+        x, y = (np.array(r).ravel() for r in f(v))
+        assert np.allclose(x, y, rtol=1e-13, atol=1e-14)
 
 
 def test_rotor_is_rotation_equivariant():

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from conftest import BIN, EX
-from twinlift import ConfigError, Mission, TrimError, mission, results
+from twinlift import ConfigError, Mission, TrimError, mission, results, simulate
 from twinlift.cli import sim
 from twinlift.cli import trim as trim_cli
 
@@ -197,6 +197,26 @@ def test_fused_and_step_by_step_paths_agree(lift_mission):
     b = mission.fly(setup, path="steps")
     assert a.complete and b.complete and a.steps == b.steps == 800
     np.testing.assert_allclose(a.data, b.data, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("sets", [{}, {"system.aero.uh60.mr_delta3_deg": 10.0, "system.aero.uh60.mr_tip_loss": 0.99,
+                                       "system.aero.uh60.tr_kappa": 1.2, "m4": 650}])
+def test_the_compiled_step_computes_its_run_constants_from_the_runs_data(lift_mission, sets):
+    """The compiled step takes what depends on the data alone as an input h, computed once
+    per chunk (simulate.hoist, Stepper.par): against the step as built, nothing hoisted, in
+    CasADi's VM, for the mission's data and for other data in the hoisted coefficients
+    (pitch-flap coupling, which is in the closed-form flapping's coefficients only; tip
+    loss; kappa; another load mass). Stale or misplaced run constants would change the flight."""
+    setup = lift_mission.with_overrides({**sets, "mission.end_time_s": 6.0}).prepare()
+    assert setup.stepper.par is not None and setup.stepper.par.size1_out(0) > 500
+    vm = mission.Setup(**{**setup.__dict__, "stepper": simulate.Stepper(setup.plant, jit=False)})
+    assert vm.stepper.par is None
+    a, b = mission.fly(setup), mission.fly(vm)
+    assert a.complete and b.complete and a.steps == b.steps == 480
+    np.testing.assert_allclose(a.data, b.data, rtol=0, atol=1e-8)
+    if sets:  # the data reach the flight: not the mission's own
+        base = mission.fly(lift_mission.with_overrides({"mission.end_time_s": 6.0}).prepare())
+        assert np.abs(base.data - a.data).max() > 1e-3
 
 
 def test_shortened_mission_tracks_the_lift(lift_mission):

@@ -41,6 +41,7 @@ import numpy as np
 
 from . import compiled, controller, integrators, model, sas, signals, system
 from .aero import uh60
+from .errors import InstallationError
 
 NS = signals.CARRIED.size
 NCMD = signals.COMMAND.size
@@ -52,6 +53,8 @@ NP, NA, NAIR = system.NP, system.NA, signals.NAIR
 STEP_INPUTS = ("s", "cmd", "air", "p", "pc", "a", "ac", "rho", "c", "dt")
 #: inputs that change every step (the others are constant over a run)
 PER_STEP = ("cmd", "air")
+#: inputs that are constant over a run: what depends on them alone is computed once per run
+RUN_CONSTANTS = STEP_INPUTS[3:]
 
 
 def pack_ctrl(**parts) -> np.ndarray:
@@ -205,42 +208,111 @@ def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
                        ["x", "u", "u_prev", "air", "p", "a", "rho", "dt", "x2dot0"], ["x_next", "drift"])
 
 
+def _join(law_f, first_f, rest_f, name: str, h_sizes=None) -> ca.Function:
+    """The MX step over its three parts (callables): (s, cmd, air, p, pc, a, ac, rho, c, dt)
+    -> (s_next, out); with h_sizes (the hoisted parts of step_parts_hoisted), one more input
+    h, the three parts' run-constant values one after the other."""
+    s = ca.MX.sym("s", NS)
+    cmd = ca.MX.sym("cmd", NCMD)
+    air = ca.MX.sym("air", signals.AIR.size)
+    p = ca.MX.sym("p", NP)
+    pc = ca.MX.sym("pc", NP)
+    a = ca.MX.sym("a", NA)
+    ac = ca.MX.sym("ac", NA)
+    rho = ca.MX.sym("rho")
+    c = ca.MX.sym("c", NCTRL)
+    dt = ca.MX.sym("dt")
+    ins, names = [s, cmd, air, p, pc, a, ac, rho, c, dt], list(STEP_INPUTS)
+    if h_sizes is not None:
+        h = ca.MX.sym("h", sum(h_sizes))
+        ins.append(h)
+        names.append("h")
+        cut = np.cumsum([0, *h_sizes])
+        hs = [h[int(i):int(j)] for i, j in zip(cut[:-1], cut[1:])]
+
+        def with_h(f, hk):
+            return lambda *args: f(*args, hk)
+        law_f, first_f, rest_f = (with_h(f, hk) for f, hk in zip((law_f, first_f, rest_f), hs))
+    sv = signals.CARRIED.unpack(s)
+    x, u_prev, xi = sv["x"], sv["u_prev"], sv["xi"]
+    ai = signals.AIR.unpack(air)
+    u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac, rho, c)
+    x2dot0, T, flap, f_load, len_err, power = first_f(x, u, u_prev, ai["plant"], p, a, rho)
+    xn, drift = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0)
+    yc = signals.COMMAND.unpack(cmd)["yc"]
+    s_next = ca.vertcat(xn, u, xi + dt * (yc - y))
+    out = ca.vertcat(u, u_in, u_out, dd, T, flap, y, ydot, v, fstar, f_load, len_err, sat,
+                     ca.reshape(D, -1, 1), power, drift)
+    return ca.Function(name, ins, [s_next, out], names, ["s_next", "out"])
+
+
 def step_parts(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",
                design: str = "quasi_steady", outputs: str = "paper") -> compiled.Parts:
     """The step as compiled.Parts: the control law, the plant's first stage and the rest of
-    its step, joined by glue. Three parts of about 50k, 30k and 30k operations: on two
+    its step, joined by glue. Three parts of about 35k, 14k and 17k operations: on two
     cores the largest compiles while the other two follow each other."""
     name = step_name(plant, scheme, flapping, design, outputs)
-
-    def glue(parts):
-        law_f, first_f, rest_f = parts
-        s = ca.MX.sym("s", NS)
-        cmd = ca.MX.sym("cmd", NCMD)
-        air = ca.MX.sym("air", signals.AIR.size)
-        p = ca.MX.sym("p", NP)
-        pc = ca.MX.sym("pc", NP)
-        a = ca.MX.sym("a", NA)
-        ac = ca.MX.sym("ac", NA)
-        rho = ca.MX.sym("rho")
-        c = ca.MX.sym("c", NCTRL)
-        dt = ca.MX.sym("dt")
-        sv = signals.CARRIED.unpack(s)
-        x, u_prev, xi = sv["x"], sv["u_prev"], sv["xi"]
-        ai = signals.AIR.unpack(air)
-        u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac, rho, c)
-        x2dot0, T, flap, f_load, len_err, power = first_f(x, u, u_prev, ai["plant"], p, a, rho)
-        xn, drift = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0)
-        yc = signals.COMMAND.unpack(cmd)["yc"]
-        s_next = ca.vertcat(xn, u, xi + dt * (yc - y))
-        out = ca.vertcat(u, u_in, u_out, dd, T, flap, y, ydot, v, fstar, f_load, len_err, sat,
-                         ca.reshape(D, -1, 1), power, drift)
-        return ca.Function(name, [s, cmd, air, p, pc, a, ac, rho, c, dt], [s_next, out],
-                           list(STEP_INPUTS), ["s_next", "out"])
-
     # the largest part first: its compiler starts while the others are built
     return compiled.Parts([lambda: control_law(design, outputs, name=f"{name}_law", options=plant.options),
                            lambda: plant_first_stage(plant, flapping, name=f"{name}_first"),
-                           lambda: plant_rest(plant, scheme, flapping, name=f"{name}_rest")], glue)
+                           lambda: plant_rest(plant, scheme, flapping, name=f"{name}_rest")],
+                          lambda parts: _join(*parts, name))
+
+
+def hoist(f: ca.Function) -> tuple[ca.Function, ca.Function]:
+    """(core, par) of an SX part f of the step: ``par`` maps f's run constants (the inputs
+    named in RUN_CONSTANTS) to h, every subexpression of f that depends on them alone
+    (CasADi's extract_parametric, after common-subexpression elimination); ``core`` is f
+    with h as one more input: core(inputs, par(constants)) = f(inputs). Such are the
+    coefficients of the closed-form flapping (rotor.flapping_system) and anything else
+    computed from the data alone, e.g. the Lock number from rho."""
+    ins, names = f.sx_in(), f.name_in()
+    par_in = [(n, x) for n, x in zip(names, ins) if n in RUN_CONSTANTS]
+    ret, syms, vals = ca.extract_parametric(ca.cse(f.call(ins)), [x for _, x in par_in])
+    h = ca.vertcat(*syms) if syms else ca.SX(0, 1)
+    core = ca.Function(f.name(), [*ins, h], ret, [*names, "h"], f.name_out())
+    par = ca.Function(f"{f.name()}_par", [x for _, x in par_in], [ca.vertcat(*vals) if vals else ca.SX(0, 1)],
+                      [n for n, _ in par_in], ["h"])
+    return core, par
+
+
+def step_parts_hoisted(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",
+                       design: str = "quasi_steady", outputs: str = "paper"):
+    """(parts, par): the step with what depends on the run's constants alone taken out of
+    it (:func:`hoist`), computed once per run instead of once per step.
+
+    parts: compiled.Parts of the three hoisted parts, whose glue is the step with one more
+    input: (s, cmd, air, p, pc, a, ac, rho, c, dt, h) -> (s_next, out). par: a zero-argument
+    callable that builds the function (p, pc, a, ac, rho, c, dt) -> h (from the parts built
+    in this process if any, else it builds them)."""
+    base = step_parts(plant, scheme, flapping, design, outputs)
+    name = step_name(plant, scheme, flapping, design, outputs)
+    made = {}
+
+    def split(k, make):
+        def build():
+            if k not in made:
+                made[k] = hoist(make())
+            return made[k][0]
+        return build
+    builders = [split(k, make) for k, make in enumerate(base.parts)]
+
+    def glue(cores):
+        return _join(*cores, name, [int(f.size1_in(f.n_in() - 1)) for f in cores])
+
+    def par() -> ca.Function:
+        for b in builders:
+            b()
+        pars = [made[k][1] for k in range(len(builders))]
+        syms = {n: ca.SX.sym(n, *_input_shape(n)) for n in RUN_CONSTANTS}
+        h = ca.vertcat(*[f(*[syms[n] for n in f.name_in()]) for f in pars])
+        return ca.Function(f"{name}_par", [syms[n] for n in RUN_CONSTANTS], [h], list(RUN_CONSTANTS), ["h"])
+    return compiled.Parts(builders, glue), par
+
+
+def _input_shape(n: str) -> tuple:
+    return {"p": (NP, 1), "pc": (NP, 1), "a": (NA, 1), "ac": (NA, 1), "rho": (1, 1), "c": (NCTRL, 1),
+            "dt": (1, 1)}[n]
 
 
 def step_function(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",
@@ -263,6 +335,9 @@ class Stepper:
     chunk: int = 400
     jit: bool = True
     step: object = None  # a step function to use as it is (benchmarks); default: compiled
+    #: the step's run constants -> h, when the step takes h (step_parts_hoisted): the
+    #: compiled step's; None for a step given as it is or in CasADi's VM (jit False)
+    par: object = None
     tiered: bool = False  # a cold compile flies on -O0 while -O1 is built (twinlift.compiled)
     #: other work of the caller done while the step compiles (e.g. the trim), once in any
     #: case; its wall time is then meanwhile_seconds
@@ -272,11 +347,11 @@ class Stepper:
         t0 = time.perf_counter()
         name = step_name(self.plant, self.scheme, self.flapping, self.design, self.outputs)
 
-        def build():
-            return step_parts(self.plant, self.scheme, self.flapping, self.design, self.outputs)
         # Only the step is compiled; the fused form maps the compiled step over a chunk in
         # CasADi's own loop (mapaccum), so a chunk is one call from Python. A cache hit
-        # loads the compiled step without building its graph.
+        # loads the compiled step without building its graph. What depends on the run's
+        # constants alone (par) is computed once per chunk, not once per step.
+        parts, par = step_parts_hoisted(self.plant, self.scheme, self.flapping, self.design, self.outputs)
         self.meanwhile_seconds = 0.0
 
         def meanwhile():
@@ -285,8 +360,13 @@ class Stepper:
                 self.meanwhile()
                 self.meanwhile_seconds = time.perf_counter() - t
         if self.jit and self.step is None:
-            self.step = compiled.compile_cached(name, self.plant.key(), build, tiered=self.tiered,
+            self.step = compiled.compile_cached(name, self.plant.key(), lambda: parts, tiered=self.tiered,
                                                 meanwhile=meanwhile)
+            # kept beside the step, in CasADi's VM: it runs once per chunk
+            self.par = compiled.cached_function(f"{name}_par", self.plant.key(), par)
+            if self.par.size1_out(0) != self.step.size1_in(self.step.n_in() - 1):
+                raise InstallationError(f"{name}: the compiled step and its run constants in {compiled.cache_dir()} "
+                                        "do not fit together; remove that folder and retry")
         else:
             if self.step is None:
                 self.step = step_function(self.plant, self.scheme, self.flapping, self.design, self.outputs)
@@ -300,7 +380,9 @@ class Stepper:
         const = {n: ca.MX.sym(n, self.step.size1_in(STEP_INPUTS.index(n))) for n in STEP_INPUTS
                  if n not in ins}
         acc = self.step.mapaccum("steps", K, [0], [0])
-        args = [ins["s"], ins["cmd"], ins["air"]] + [ca.repmat(const[n], 1, K) for n in STEP_INPUTS[3:]]
+        args = [ins["s"], ins["cmd"], ins["air"]] + [ca.repmat(const[n], 1, K) for n in RUN_CONSTANTS]
+        if self.par is not None:
+            args.append(ca.repmat(self.par(*[const[n] for n in RUN_CONSTANTS]), 1, K))
         S, OUT = acc(*args)
         self.fused = ca.Function(f"fused_{name}_{K}", [ins["s"], ins["cmd"], ins["air"]] + [const[n] for n in STEP_INPUTS[3:]],
                                  [S, OUT], ["s0", "cmds", "airs", *STEP_INPUTS[3:]], ["s", "out"])
@@ -312,8 +394,9 @@ class Stepper:
         S = np.empty((NS, K))
         OUT = np.empty((NOUT, K))
         s = np.asarray(s0, float)
+        h = () if self.par is None else (self.par(*const),)
         for j in range(K):
-            s_next, out = self.step(s, cmds[:, j], airs[:, j], *const)
+            s_next, out = self.step(s, cmds[:, j], airs[:, j], *const, *h)
             s = np.array(s_next).ravel()
             S[:, j] = s
             OUT[:, j] = np.array(out).ravel()

@@ -40,6 +40,7 @@ SX/MX expression.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -169,8 +170,10 @@ def _flap_basis(c, s):
     return ((1.0, 0.0, 0.0), (-c, s, c), (-s, -c, s))
 
 
-def flapping_system(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = N_AZIMUTH) -> FlapSystem:
-    """Quasi-steady flapping equations and thrust bracket by exact quadrature.
+def flapping_quadrature(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = N_AZIMUTH,
+                        _polynomial: bool = False) -> FlapSystem:
+    """Quasi-steady flapping equations and thrust bracket by exact quadrature (the
+    definition; :func:`flapping_system` evaluates the same sums in closed form).
 
     Harmonic balance of the flap equation (module docstring), rows ordered and signed as in
     TM-84281 / ``uh60-model.md`` 2.2: row 0 the mean, row 1 minus the cos psi harmonic (mainly sets
@@ -218,7 +221,135 @@ def flapping_system(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = 
         tl = tl + lift_l / n_az
         for j in range(3):
             ta[j] = ta[j] + lift_j[j] / n_az
+    return _flap_system(K, f0, fl, t0, tl, ta, _polynomial)
+
+
+def _flap_system(K, f0, fl, t0, tl, ta, polynomial: bool = False):
+    if polynomial:  # the expansion in _flap_terms: plain lists of _Poly
+        return [K[i][j] for i in range(3) for j in range(3)] + list(f0) + list(fl) + [t0, tl] + list(ta)
     return FlapSystem(ca.blockcat(K), ca.vertcat(*f0), ca.vertcat(*fl), t0, tl, tuple(ta))
+
+
+
+class _Poly:
+    """A polynomial with float coefficients, ``{exponents: coefficient}`` over ``n``
+    variables: just enough arithmetic (+, -, *, / by a number) to expand the quadratures
+    of this module exactly.
+
+    Written here rather than taken from SymPy: it expands the 24-node sums in about 0.1 s
+    with no import (SymPy's import alone is about 1 s of every cold start), and numpy's
+    polynomials stop at three variables."""
+
+    __slots__ = ("terms", "n")
+
+    def __init__(self, terms, n):
+        self.terms, self.n = terms, n
+
+    @staticmethod
+    def variables(n):
+        return [_Poly({tuple(int(i == k) for i in range(n)): 1.0}, n) for k in range(n)]
+
+    def _of(self, v):
+        if isinstance(v, _Poly):
+            return v
+        return _Poly({(0,) * self.n: float(v)} if v != 0 else {}, self.n)
+
+    def __add__(self, o):
+        t = dict(self.terms)
+        for e, c in self._of(o).terms.items():
+            t[e] = t.get(e, 0.0) + c
+        return _Poly(t, self.n)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return _Poly({e: -c for e, c in self.terms.items()}, self.n)
+
+    def __sub__(self, o):
+        return self + -self._of(o)
+
+    def __rsub__(self, o):
+        return self._of(o) + -self
+
+    def __mul__(self, o):
+        t = {}
+        for e1, c1 in self.terms.items():
+            for e2, c2 in self._of(o).terms.items():
+                e = tuple(i + j for i, j in zip(e1, e2))
+                t[e] = t.get(e, 0.0) + c1 * c2
+        return _Poly(t, self.n)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o):
+        return self * (1.0 / float(o))
+
+    def split(self, n_state: int, tol: float = 1e-13):
+        """``((state exponents, ((constant exponents, coefficient), ...)), ...)``: the terms
+        grouped by their first n_state variables; coefficients below tol dropped."""
+        by_state = {}
+        for e, c in sorted(self.terms.items()):
+            if abs(c) > tol:
+                by_state.setdefault(e[:n_state], []).append((e[n_state:], c))
+        return tuple((s, tuple(t)) for s, t in by_state.items())
+
+
+# the variables of the expansion: the motion and controls, then the rotor constants
+_FLAP_STATE = ("mux", "muy", "pb", "qb", "theta0", "A1", "B1")
+_FLAP_CONST = ("eps", "lock", "k1", "p2", "hs", "w_g", "twist")
+_FLAP_VARS = _FLAP_STATE + _FLAP_CONST
+
+
+@functools.lru_cache(maxsize=None)
+def _flap_terms(n_az: int):
+    """The entries of :func:`flapping_quadrature` expanded as polynomials: for each entry
+    (K row-major, f0, fl, t0, tl, ta), ``((state exponents, ((constant exponents,
+    coefficient), ...)), ...)``. Coefficients below 1e-13 are the trigonometric sums that
+    vanish exactly (an 8-point rule: orthogonality of the harmonics below 8) and are dropped."""
+    v = dict(zip(_FLAP_VARS, _Poly.variables(len(_FLAP_VARS))))
+    kin = Kinematics(v["mux"], v["muy"], 0.0, v["pb"], v["qb"])
+    rd = RotorData(*[v.get(f, 0.0) for f in RotorData._fields])
+    raw = flapping_quadrature(kin, v["theta0"], v["A1"], v["B1"], rd, n_az, _polynomial=True)
+    return tuple(v["mux"]._of(p).split(len(_FLAP_STATE)) for p in raw)
+
+
+def _monomial(values, exps, cache):
+    """prod values[i]**exps[i], built from smaller monomials kept in `cache`."""
+    if exps in cache:
+        return cache[exps]
+    i = max(k for k, e in enumerate(exps) if e)
+    smaller = exps[:i] + (exps[i] - 1,) + exps[i + 1:]
+    m = _monomial(values, smaller, cache) * values[i]
+    cache[exps] = m
+    return m
+
+
+def flapping_system(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = N_AZIMUTH) -> FlapSystem:
+    """Quasi-steady flapping equations and thrust bracket (TM-84281 harmonic balance,
+    ``uh60-model.md`` 2.2): :func:`flapping_quadrature` in closed form.
+
+    Every entry of the quadrature is a polynomial in the motion and controls (``mu_x, mu_y,
+    p/Omega, q/Omega, theta0, A1, B1``: degree <= 2 in ``mu``) whose coefficients are
+    polynomials in the rotor constants (``eps, gamma, K1, P^2, h_s, w_g, theta_t``). The
+    expansion is made once (:func:`_flap_terms`), so an evaluation costs a sum of 74
+    products instead of the 24-node quadrature (about 170 operations against 1,400-1,900).
+    The coefficients depend on the rotor constants only: in a compiled step they are the same
+    for every step of a run (``twinlift.simulate`` computes them once). Same values as the
+    quadrature to rounding (``tests/test_aero_uh60.py``)."""
+    state = (kin.mux, kin.muy, kin.pb, kin.qb, theta0, A1, B1)
+    const = tuple(getattr(rd, f) for f in _FLAP_CONST)
+    s_cache, c_cache = {(0,) * len(state): 1.0}, {(0,) * len(const): 1.0}
+    vals = []
+    for entry in _flap_terms(n_az):
+        total = 0.0
+        for s_exp, c_terms in entry:
+            coef = 0.0
+            for c_exp, c in c_terms:
+                coef = coef + c * _monomial(const, c_exp, c_cache)
+            total = total + coef * _monomial(state, s_exp, s_cache)
+        vals.append(total)
+    K = [vals[0:3], vals[3:6], vals[6:9]]
+    return _flap_system(K, vals[9:12], vals[12:15], vals[15], vals[16], vals[17:20])
 
 
 def flapping_affine(fs: FlapSystem, fixed_coning=0.0, a0_fixed=0.0):
