@@ -23,7 +23,6 @@ subprocess. --quick: fewer options, speeds and combinations (about a minute less
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import math
 import subprocess
@@ -33,7 +32,6 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import casadi as ca  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -78,9 +76,10 @@ OPTIONS = (
     ("TR fin blockage 0.9 (GenHel)", {"tr_blockage": 0.9}),
     ("all losses: MR B 0.973, kappa 1.15; TR B 0.92, kappa 1.15",
      {"mr_tip_loss": 0.973, "mr_kappa": 1.15, "tr_tip_loss": 0.92, "tr_kappa": 1.15}),
+    ("MR steady inflow gradient (Pitt-Peters first harmonic, mr_inflow_gradient = 1)", {"mr_inflow_gradient": 1.0}),
 )
-QUICK_OPTIONS = (0, 2, 5, 9)
-FIG_OPTIONS = (0, 4, 5, 10)  # curves in table4_options.png
+QUICK_OPTIONS = (0, 2, 5, 9, 11)
+FIG_OPTIONS = (0, 4, 5, 10, 11)  # curves in table4_options.png
 FINE_KT = (1, 10, 20, 30, 40, 50, 60, 70, 80, 100, 120, 140)
 EIG_KT = (1, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60)
 QUICK_EIG_KT = (20, 25, 30, 40)
@@ -321,64 +320,6 @@ def constants_markdown(rows):
 
 
 
-# ------------------------------------------- evidence for the dynamic-inflow work: the steady lambda_1c
-@contextlib.contextmanager
-def steady_inflow_gradient(passes=3):
-    """Inside this block, :mod:`twinlift.aero.uh60`'s main rotor has the steady Pitt-Peters first
-    harmonic driven by the thrust (the C_L, C_M forcing left out): ``lambda_i = lambda_0 + x (lambda_1s
-    sin psi + lambda_1c cos psi)`` with ``(lambda_1c, lambda_1s) = (15 pi/32) lambda_0 (mu_x, -mu_y)/(V_T +
-    |lambda|)``, i.e. ``(15 pi/32) tan(chi/2) lambda_0`` along the flight direction, more inflow at the
-    rear (the steady state of the V L^-1 form; docs/uh60.md 11.6). NOT a model option: an experiment for
-    the trim the dynamic-inflow plant will have, by substituting the gradient for a hub rate in the
-    blade-element integrands (``u_P`` has ``x (pb sin psi + qb cos psi)``) with the gyroscopic terms of
-    the flap equation corrected, and ``passes`` fixed-point passes for lambda_0. Trims only (the cache
-    of twinlift.trim_single is cleared on entry and exit)."""
-    from twinlift import trim_single as ts
-    from twinlift.aero import rotor
-    orig_state, orig_loads = uh60._main_rotor_state, uh60._main_rotor_body_loads
-
-    def gradient(kin, lam):
-        big = ca.sqrt(kin.mux ** 2 + kin.muy ** 2 + lam * lam + 1e-16) + ca.sqrt(lam * lam + 1e-16)
-        g = 15 * math.pi / 32 * (kin.muz - lam) / big
-        return g * kin.mux, -g * kin.muy  # lambda_1c, lambda_1s
-
-    def kin_with(kin, lam):
-        l1c, l1s = gradient(kin, lam)
-        return kin._replace(pb=kin.pb - l1s, qb=kin.qb - l1c), l1c, l1s
-
-    def state(vb, om, u, P, rho):
-        kin = main_rotor.kinematics(vb, om, P)
-        rd = main_rotor.data(P, rho)
-        lam = rotor.quasi_steady_state(kin, u[0], u[1], u[2], rd, P["eps_inflow"])[1]
-        for _ in range(passes):
-            kin2, l1c, l1s = kin_with(kin, lam)
-            fs = rotor.flapping_system(kin2, u[0], u[1], u[2], rd)
-            fs = fs._replace(f0=fs.f0 + ca.vertcat(0.0, -2 * rd.hs * l1s, 2 * rd.hs * l1c))
-            a_c, a_l = rotor.flapping_affine(fs)
-            ct0, ct1 = rotor.thrust_coefficient_affine(fs, a_c, a_l, rd)
-            lam = rotor.solve_inflow(ct0, ct1, kin, P["eps_inflow"])
-        a = a_c + a_l * lam
-        ct = ct0 + ct1 * lam
-        return a, lam, rotor.profile_drag(ct, rd), ct
-
-    def loads(vb, om, u, a, lam, delta, P, rho):
-        kin = main_rotor.kinematics(vb, om, P)
-        kin2, _, _ = kin_with(kin, lam)
-        ld = rotor.loads(kin2, u[0], u[1], u[2], a, lam, delta, main_rotor.data(P, rho), rho)
-        xh, yh, zh = main_rotor.axes(P)
-        F = fr.combine((xh, yh, zh), (ld.fx, ld.fy, -ld.thrust))
-        M = fr.add(fr.combine((xh, yh, zh), (ld.roll, ld.pitch, ld.torque)), fr.cross(fr.arm(P, "mr_hub"), F))
-        return F, M, ld, kin
-
-    ts._functions.cache_clear()
-    uh60._main_rotor_state, uh60._main_rotor_body_loads = state, loads
-    try:
-        yield
-    finally:
-        uh60._main_rotor_state, uh60._main_rotor_body_loads = orig_state, orig_loads
-        ts._functions.cache_clear()
-
-
 # ------------------------------------------------------------------------------------- figures
 def plot_table4(curves, path):
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
@@ -496,22 +437,6 @@ def main(argv=None):
                               "twin_trim": twin})
         print(f"{label}: RMS {rms:.2f}, hover {'ok' if hover_ok else 'outside'}, 20-60 kt max errors "
               + ", ".join(f"{k} {float(t):.2f}" for k, t in targets.items()), flush=True)
-    # evidence, not an option: the steady Pitt-Peters gradient lambda_1c (docs/uh60.md 11.6)
-    with steady_inflow_gradient():
-        res_g = table4_trims({})
-        fine_g = table4_trims({}, tuple(TABLE4) if args.quick else FINE_KT)
-        loaded_g = trim_wrench(params({}), 0.0, enforce_limits=False, **CABLE)
-    rms, hover_ok, targets = score(table4_errors(res_g))
-    label_g = "experiment: steady Pitt-Peters lambda_1c (not a model option)"
-    rows.append({"label": label_g, "overrides": {}, "res": res_g, "rms": rms, "hover_ok": hover_ok, "targets": targets,
-                 "hover_dc": res_g[1].delta_c_in - TABLE4[1][2], "hover_p_mr": rows[0]["hover_p_mr"],
-                 "fm": rows[0]["fm"], "twin": {"error": ["n/a: the twin-lift trim runs the compiled model"]}})
-    js["steady_inflow_gradient"] = {"rms": rms, "hover_ok": hover_ok, "targets": targets,
-                                    "table4": {v: {key: getattr(res_g[v], key) for _, key, _, _ in COLS} for v in res_g},
-                                    "loaded_hover": {"theta0_deg": loaded_g.theta0_deg,
-                                                     "theta0TR_deg": loaded_g.theta0TR_deg}}
-    print(f"{label_g}: RMS {rms:.2f}, hover {'ok' if hover_ok else 'outside'}, 20-60 kt max errors "
-          + ", ".join(f"{k} {float(t):.2f}" for k, t in targets.items()), flush=True)
     md.append("## Summary: each option against TM-85890 Table 4 and the issue-17 targets\n")
     md.append(summary_markdown(rows))
     md.append("\n## Issue 17's targets at 20-60 kt: lateral stick within 0.5 in, roll and pitch within 0.5 deg "
@@ -523,12 +448,12 @@ def main(argv=None):
     for r in rows:
         md.append(table4_markdown(r["label"], r["res"]) + "\n")
     md.append("## Twin-lift trim of examples/paper_mission.yaml (Eq. 59, h = 3.6 ft) and its margins\n")
-    md.append(twin_markdown(rows[:-1]))
+    md.append(twin_markdown(rows))
 
     # figures: trim curves and hover power
-    fig_opts = [OPTIONS[i] for i in (FIG_OPTIONS if not args.quick else (0, 5))]
+    fig_opts = [OPTIONS[i] for i in (FIG_OPTIONS if not args.quick else (0, 5, 11))]
     speeds = tuple(TABLE4) if args.quick else FINE_KT
-    curves = [(label, table4_trims(ov, speeds)) for label, ov in fig_opts] + [(label_g, fine_g)]
+    curves = [(label, table4_trims(ov, speeds)) for label, ov in fig_opts]
     plot_table4(curves, out / "table4_options.png")
     weights = (16400.0,) if args.quick else (12000.0, 14000.0, 16400.0, 18000.0, 20000.0, 22000.0)
     pw = [(label, power_curve(ov, weights)) for label, ov in

@@ -532,7 +532,8 @@ def test_issue17_options_off_by_default_and_bit_for_bit():
     """The defaults are the former model to the last bit, with numeric and with symbolic parameters
     (the twin-lift system's compiled functions take them as symbols)."""
     for key, value in {"mr_tip_loss": 1.0, "mr_kappa": 1.0, "tr_tip_loss": 1.0, "tr_kappa": 1.0,
-                       "tr_coning_deg_per_lb": 0.0, "tr_blockage": 1.0, "tail_wake_model": 0.0}.items():
+                       "tr_coning_deg_per_lb": 0.0, "tr_blockage": 1.0, "tail_wake_model": 0.0,
+                       "mr_inflow_gradient": 0.0}.items():
         assert P[key] == value, key
     for vb, om, u, wind in _cases(12, 21):
         z_ref, w_ref = _former_model(vb, om, u, P, RHO, wind)
@@ -552,6 +553,61 @@ def test_issue17_options_off_by_default_and_bit_for_bit():
         w = np.zeros(15) if wind is None else np.ravel(wind)
         for a, b in zip(new(vb, om, u, w, pv), old(vb, om, u, w, pv)):
             assert np.array_equal(np.array(a), np.array(b))
+
+
+def test_inflow_gradient_solves_the_flap_equation_and_glauert_with_the_harmonic_inflow():
+    """mr_inflow_gradient = 1 against an independent numpy blade element (64 azimuths, 40 radial
+    points) with the induced inflow lambda_0 + x (lambda_1s sin psi + lambda_1c cos psi) written
+    out, the harmonics from Glauert's tan(chi/2) form (chi = atan2(mu, |lambda|)): the rotor
+    state's flapping zeroes the mean and first harmonics of the flap equation (with hub rates,
+    so the gyroscopic terms are checked), its thrust satisfies Glauert's law with that inflow,
+    and the main rotor's thrust and hub moments are those of the same blade element."""
+    Pg = uh60.load_params({"mr_inflow_gradient": 1.0})
+    rd = main_rotor.data(Pg, RHO)
+    rng = np.random.default_rng(17)
+    xg, wg = np.polynomial.legendre.leggauss(40)
+    eps = rd.eps
+    x, w = eps + (1 - eps) / 2 * (xg + 1), (1 - eps) / 2 * wg
+    for _ in range(6):
+        vb = [rng.uniform(20, 140) * fr.KT, rng.uniform(-15, 15), rng.uniform(-5, 5)]
+        om = rng.normal(size=3) * 0.08
+        u = np.radians(rng.uniform([14, -5, -5, 5], [26, 5, 10, 25]))
+        z = np.array(ca.DM(uh60.rotor_state(vb, om, u, Pg, RHO))).ravel()
+        a0, a1, b1, lam = z[0], z[1], z[2], z[6]
+        kin = main_rotor.kinematics(vb, om, Pg)
+        mu = math.hypot(kin.mux, kin.muy)
+        lam0 = kin.muz - lam
+        chi = math.atan2(mu, abs(lam))
+        l1c, l1s = (15 * math.pi / 32) * lam0 * math.tan(chi / 2) * np.array([kin.mux, -kin.muy]) / mu
+        assert l1c * kin.mux > 0  # more inflow at the rear in forward flight
+        res = np.zeros(3)
+        lift_mean = l_c = l_s = 0.0
+        n_az = 64
+        for k in range(n_az):
+            psi = 2 * math.pi * k / n_az
+            c, s = math.cos(psi), math.sin(psi)
+            beta, bp, bpp = a0 - a1 * c - b1 * s, a1 * s - b1 * c, a1 * c + b1 * s
+            ut = x + kin.mux * s + kin.muy * c
+            up = (kin.muz - lam0 - x * (l1s * s + l1c * c) + x * (kin.pb * s + kin.qb * c) - (x - eps) * bp
+                  - beta * (kin.mux * c - kin.muy * s))
+            th = u[0] + rd.twist * x - u[1] * c - u[2] * s - rd.k1 * beta
+            lift = th * ut * ut + up * ut
+            r = (bpp + rd.p2 * beta - rd.lock / 2 * np.sum(w * (x - eps) * lift)
+                 - 2 * rd.hs * (kin.pb * c - kin.qb * s) + rd.w_g)
+            res += np.array([1.0, c, s]) * r / n_az
+            lift_mean += np.sum(w * lift) / n_az
+            l_c += np.sum(w * lift) * c / n_az
+            l_s += np.sum(w * lift) * s / n_az
+        assert np.abs(res).max() < 1e-10, res
+        ct = rd.lift_slope * rd.sigma / 2 * lift_mean
+        e2 = Pg["eps_inflow"] ** 2
+        assert lam0 == pytest.approx(ct / (2 * math.sqrt(mu * mu + lam * lam + e2)), rel=1e-9)
+        _, _, ld, _ = uh60._main_rotor_body_loads(vb, om, u, z[:3], lam, z[8], Pg, RHO)
+        assert float(ld.thrust) == pytest.approx(ct * RHO * math.pi * rd.radius ** 2 * (rd.omega * rd.radius) ** 2,
+                                                 rel=1e-9)
+        kt, e = rd.k_t(RHO), eps * rd.radius
+        assert float(ld.roll) == pytest.approx(-kt * e * l_s + rd.k_hub * b1, rel=1e-9)
+        assert float(ld.pitch) == pytest.approx(-kt * e * l_c + rd.k_hub * a1, rel=1e-9)
 
 
 def _direct_loads(kin, th0, A1, B1, a, lam, delta, rd, B, n_az=64, n_r=40):

@@ -47,6 +47,26 @@ def test_hover_trim_matches_tm85890_table4(sweep):
     assert abs(r.delta_e_in - de) < abs(r.delta_e_in_nopba - de)
 
 
+def test_steady_inflow_gradient_brings_lateral_stick_and_roll_to_table4():
+    """Issue 17's lateral targets at 20-60 kt (stick within 0.5 in, roll within 0.5 deg of
+    TM-85890 Table 4) with the model option mr_inflow_gradient = 1 (the steady Pitt-Peters
+    first harmonic); without it the errors are 1.18 in and 0.82 deg (docs/uh60.md 11.1).
+    Measured with it: 0.32, 0.01, 0.15 in and 0.28, 0.09 deg. The hover stays within the
+    hover tolerances. Pitch is not improved (0.67 deg low at 20 kt: issue 17 stays open)."""
+    Pg = uh60.load_params({"mr_inflow_gradient": 1.0})
+    for v in (1, 20, 40, 60):
+        r, r0 = trim_single(v, Pg), trim_single(v, P)
+        de, da, dc, dp, th, ph = TABLE4[v]
+        assert r.residual_max < 1e-8
+        if v == 1:
+            assert abs(r.theta_deg - th) < 0.5 and abs(r.phi_deg - ph) < 0.5 and abs(r.delta_c_in - dc) < 0.5
+            assert abs(r.delta_a_in - da) < 0.3
+            continue
+        assert abs(r.delta_a_in - da) < 0.5 < abs(r0.delta_a_in - da), v
+        assert abs(r.phi_deg - ph) < 0.5, v
+        assert abs(r.delta_c_in - r0.delta_c_in) < 0.1 and abs(r.theta_deg - r0.theta_deg) < 0.2, v
+
+
 def test_sweep_collective_and_longitudinal_stick_follow_table4(sweep):
     for v, r in sweep.items():
         de, _, dc, _, th, _ = TABLE4[v]

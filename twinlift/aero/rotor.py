@@ -380,7 +380,7 @@ def thrust_coefficient_affine(fs: FlapSystem, a_c, a_l, rd: RotorData):
     return k * c0, k * c1
 
 
-def solve_inflow(ct0, ct1, kin: Kinematics, eps_inflow, n_iter: int = N_NEWTON):
+def solve_inflow(ct0, ct1, kin: Kinematics, eps_inflow, n_iter: int = N_NEWTON, extra=None):
     """Uniform inflow from Glauert's law (TM-84281 p. 12, ``uh60-model.md`` 2.4).
 
     Glauert: ``lambda = mu_z - lambda_i``, ``lambda_i = C_T/(2 sqrt(mu^2 + lambda^2))``, with the
@@ -395,7 +395,9 @@ def solve_inflow(ct0, ct1, kin: Kinematics, eps_inflow, n_iter: int = N_NEWTON):
     outside the vortex-ring region (steep descent, where momentum theory itself fails), so the
     slope is floored at ``ct1`` to keep steps bounded there. Start:
     ``lambda = mu_z - C_T*/(2 sqrt(mu^2 + |C_T*|/2))``, ``C_T* = C_T(mu_z)``, exact in the hover
-    and high-speed limits for given thrust. ``lambda`` is + up through the disk.
+    and high-speed limits for given thrust. ``lambda`` is + up through the disk. ``extra``: a
+    callable ``lambda -> (c, dc/dlambda)``, a thrust term added to ``C_T`` (e.g. the inflow
+    gradient's, ``twinlift.aero.uh60``); zero at ``lambda = mu_z``, so the start is unchanged.
     """
     mu2 = kin.mux * kin.mux + kin.muy * kin.muy
     e2 = eps_inflow * eps_inflow
@@ -406,6 +408,9 @@ def solve_inflow(ct0, ct1, kin: Kinematics, eps_inflow, n_iter: int = N_NEWTON):
         big = ca.sqrt(mu2 + lam * lam + e2)
         h = ct0 + ct1 * lam + 2 * (lam - kin.muz) * big
         dh = ct1 + 2 * big + 2 * lam * (lam - kin.muz) / big
+        if extra is not None:
+            c, dc = extra(lam)
+            h, dh = h + c, dh + dc
         lam = lam - h / ca.fmax(dh, ct1)
     return lam
 

@@ -46,7 +46,8 @@ RESOURCE = "twinlift.aero:data/uh60.yaml"
 #: entries of data/uh60.yaml that choose between equations (0 or 1), not numbers: a plant's
 #: values of these are part of its structure (twinlift.system.Plant.options), folded into its
 #: compiled code like the cable model; changing one compiles once (docs/performance.md)
-MODEL_OPTIONS = ("tail_wake_model", "wake_far_field", "tr_coning_option", "kappa_in_inflow", "emp_resolution")
+MODEL_OPTIONS = ("tail_wake_model", "wake_far_field", "tr_coning_option", "kappa_in_inflow", "emp_resolution",
+                 "mr_inflow_gradient")
 
 Z_NAMES = [
     "a0",        # main-rotor coning, rad
@@ -174,7 +175,7 @@ def _ct_affine(fs, a_c, a_l, rd_e, B):
     return B**4 * c0, B**3 * c1
 
 
-def _solve_inflow_kappa(ct0, ct1, kin, P, prefix):
+def _solve_inflow_kappa(ct0, ct1, kin, P, prefix, extra=None):
     """Inflow ratio with the induced velocity ``kappa`` times Glauert's for the same thrust.
 
     ``kappa_in_inflow = 1``: ``lambda = mu_z - kappa lambda_i'`` where ``lambda_i'`` solves Glauert's
@@ -183,12 +184,56 @@ def _solve_inflow_kappa(ct0, ct1, kin, P, prefix):
     ``kappa C_T/(2 mu)`` at speed, and the induced power is ``kappa`` times the ideal). Solved by
     :func:`rotor.solve_inflow` for the ideal inflow ``lambda' = mu_z - lambda_i'``, on which
     ``C_T = ct0 + ct1 (1 - kappa) mu_z + kappa ct1 lambda'``. ``kappa = 1`` (or kappa_in_inflow
-    = 0): Glauert's law itself."""
+    = 0): Glauert's law itself. ``extra``: a thrust term of the actual inflow (value and
+    derivative; :func:`_inflow_gradient`), carried over to the ideal one by the chain rule."""
     k = 1.0 + P["kappa_in_inflow"] * (P[prefix + "_kappa"] - 1.0)
     if _is_number(k, 1.0):
-        return rotor.solve_inflow(ct0, ct1, kin, P["eps_inflow"])
-    lam_ideal = rotor.solve_inflow(ct0 + ct1 * (1.0 - k) * kin.muz, k * ct1, kin, P["eps_inflow"])
+        return rotor.solve_inflow(ct0, ct1, kin, P["eps_inflow"], extra=extra)
+    extra_ideal = None
+    if extra is not None:
+        def extra_ideal(lam_i):
+            c, dc = extra(lam_i + (k - 1.0) * (lam_i - kin.muz))
+            return c, k * dc
+    lam_ideal = rotor.solve_inflow(ct0 + ct1 * (1.0 - k) * kin.muz, k * ct1, kin, P["eps_inflow"], extra=extra_ideal)
     return lam_ideal + (k - 1.0) * (lam_ideal - kin.muz)
+
+
+#: steady first-harmonic inflow along the flight direction, per unit lambda_0 tan(chi/2)
+INFLOW_GRADIENT = 15.0 * math.pi / 32.0
+
+
+def _inflow_gradient(kin, lam, P):
+    """``(g, dg/dlambda)`` of the main rotor's steady inflow harmonics, or None when the option
+    ``mr_inflow_gradient`` is a plain zero (uniform inflow, TM-84281).
+
+    The steady state ``L V^-1 (C_T, 0, 0)`` of Pitt-Peters in the ``V L^-1`` form (Pitt & Peters,
+    Vertica 5, 1981; ``L31 = (15 pi/64) tan(chi/2)``, ``L11 = 1/2``; the moment forcing ``C_L, C_M``
+    left out): induced inflow ``lambda_0 + x (lambda_1s sin psi + lambda_1c cos psi)``
+    (+ down, ``psi`` from the tail) with ``(lambda_1c, lambda_1s) = g (mu_x, -mu_y)``,
+    ``g = (15 pi/32) lambda_0/(V_T + |lambda|)``, ``V_T = sqrt(mu^2 + lambda^2)``,
+    ``lambda_0 = mu_z - lambda``: Glauert's ``(15 pi/32) tan(chi/2) lambda_0`` along the flight
+    direction (``tan(chi/2) = mu/(V_T + |lambda|)``), more inflow at the rear; zero in hover
+    (``docs/uh60.md`` 11.6). ``lambda`` the total inflow ratio (+ up), ``eps_inflow`` its
+    regularization as in Glauert's law."""
+    on = P["mr_inflow_gradient"]
+    if _is_number(on, 0.0):
+        return None
+    e2 = P["eps_inflow"] * P["eps_inflow"]
+    v_t = ca.sqrt(kin.mux * kin.mux + kin.muy * kin.muy + lam * lam + e2)
+    a_l = ca.sqrt(lam * lam + e2)
+    d = v_t + a_l
+    lam_0 = kin.muz - lam
+    g = on * INFLOW_GRADIENT * lam_0 / d
+    dg = on * INFLOW_GRADIENT * (-d - lam_0 * (lam / v_t + lam / a_l)) / (d * d)
+    return g, dg
+
+
+def _with_gradient(kin, g):
+    """Kinematics whose hub rates carry the inflow harmonics of :func:`_inflow_gradient`: in the
+    blade-element integrands the induced ``x (lambda_1s sin psi + lambda_1c cos psi)`` enters
+    ``u_P`` as ``-x (p/Omega sin psi + q/Omega cos psi)`` does, so ``p/Omega - lambda_1s =
+    p/Omega + g mu_y`` and ``q/Omega - lambda_1c = q/Omega - g mu_x`` (aerodynamic terms only)."""
+    return kin._replace(pb=kin.pb + g * kin.muy, qb=kin.qb - g * kin.mux)
 
 
 def _kappa_torque(P, prefix, ld, lam_i, radius):
@@ -201,7 +246,14 @@ def _kappa_torque(P, prefix, ld, lam_i, radius):
 
 
 def _main_rotor_state(vb, om, u, P, rho):
-    """:func:`main_rotor.state` with tip loss and kappa: ``(a, lambda, delta, C_T)``."""
+    """:func:`main_rotor.state` with tip loss, kappa and the inflow gradient: ``(a, lambda, delta, C_T)``.
+
+    With the gradient (:func:`_inflow_gradient`) the flapping and thrust are affine in ``g`` too
+    (the hub rates enter the harmonic balance linearly), ``a = a_c + a_l lambda/B + a_g g`` and
+    ``C_T = ct0 + ct1 lambda + ct_g g``, where the unit-``g`` terms come from the flapping at the
+    rates of :func:`_with_gradient` less the gyroscopic terms ``2 h_s (p cos psi - q sin psi)`` that
+    the substitution would wrongly change; Glauert's law is then solved with ``g(lambda)`` inside
+    (Newton, exact derivative)."""
     kin = main_rotor.kinematics(vb, om, P)
     rd = main_rotor.data(P, rho)
     B = P["mr_tip_loss"]
@@ -209,9 +261,24 @@ def _main_rotor_state(vb, om, u, P, rho):
     fs = rotor.flapping_system(kin_e, u[0], u[1], u[2], rd_e)
     a_c, a_l = rotor.flapping_affine(fs)
     ct0, ct1 = _ct_affine(fs, a_c, a_l, rd_e, B)
-    lam = _solve_inflow_kappa(ct0, ct1, kin, P, "mr")
-    a = a_c + a_l * (lam / B)
-    ct = ct0 + ct1 * lam
+    if _inflow_gradient(kin, kin.muz, P) is None:
+        lam = _solve_inflow_kappa(ct0, ct1, kin, P, "mr")
+        a = a_c + a_l * (lam / B)
+        ct = ct0 + ct1 * lam
+        return a, lam, rotor.profile_drag(ct, rd), ct
+    fs1 = rotor.flapping_system(_with_gradient(kin_e, 1.0), u[0], u[1], u[2], rd_e)
+    hs2 = 2.0 * rd_e.hs
+    f0_g = fs1.f0 - fs.f0 + ca.vertcat(0.0, hs2 * kin.muy, hs2 * kin.mux)
+    a_g = ca.solve(fs.K, f0_g)
+    ct_g = B**4 * rotor.thrust_coefficient_affine(fs._replace(t0=fs1.t0 - fs.t0), a_g, a_l, rd_e)[0]
+
+    def thrust_of_gradient(lam):
+        g, dg = _inflow_gradient(kin, lam, P)
+        return ct_g * g, ct_g * dg
+    lam = _solve_inflow_kappa(ct0, ct1, kin, P, "mr", extra=thrust_of_gradient)
+    g = _inflow_gradient(kin, lam, P)[0]
+    a = a_c + a_l * (lam / B) + a_g * g
+    ct = ct0 + ct1 * lam + ct_g * g
     return a, lam, rotor.profile_drag(ct, rd), ct
 
 
@@ -257,10 +324,12 @@ def _rotor_loads(kin, theta0, A1, B1, a, lam, delta, rd, rho, B, twist_deg):
 
 
 def _main_rotor_body_loads(vb, om, u, a, lam, delta, P, rho):
-    """:func:`main_rotor.body_loads` with tip loss and kappa: ``(F, M, loads, kin)``."""
+    """:func:`main_rotor.body_loads` with tip loss, kappa and the inflow gradient: ``(F, M, loads, kin)``."""
     kin = main_rotor.kinematics(vb, om, P)
     rd = main_rotor.data(P, rho)
-    ld = _rotor_loads(kin, u[0], u[1], u[2], a, lam, delta, rd, rho, P["mr_tip_loss"], P["mr_twist_deg"])
+    grad = _inflow_gradient(kin, lam, P)
+    kin_l = kin if grad is None else _with_gradient(kin, grad[0])
+    ld = _rotor_loads(kin_l, u[0], u[1], u[2], a, lam, delta, rd, rho, P["mr_tip_loss"], P["mr_twist_deg"])
     dq = _kappa_torque(P, "mr", ld, kin.muz - lam, rd.radius)
     if dq is not None:
         ld = ld._replace(torque=ld.torque + dq)
