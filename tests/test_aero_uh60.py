@@ -827,3 +827,24 @@ def test_options_with_symbolic_parameters_and_in_a_trim():
     for v in (0.0, 25.0, 100.0):
         r = trim_single(v, Po)
         assert r.residual_max < 1e-8
+
+
+@pytest.mark.parametrize("ov", [{}, {"mr_kappa": 1.15}, {"mr_tip_loss": 0.95, "mr_kappa": 1.15, "mr_delta3_deg": 10.0}])
+def test_dynamic_rotor_at_rest_is_the_steady_inflow_gradient(ov):
+    """Two formulations of the same steady state: uh60.main_rotor_dynamics (Pitt-Peters and
+    tip-path-plane states, the harmonics as states, the flapping solved row by row) at the
+    states of uh60.rotor_dynamic_state has every derivative zero and the rotor state and wrench
+    of the quasi-steady rotor with mr_inflow_gradient = 1 (harmonics from g(lambda), flapping
+    and Glauert's law solved together), with tip loss, kappa and pitch-flap coupling. (This
+    found that the steady option scaled the harmonics by 1/B on the tip-loss rotor.)"""
+    P = uh60.load_params(ov)
+    Pg = {**P, "mr_inflow_gradient": 1.0}
+    for vb, om, u, wind in _cases(8, 31):
+        r0 = uh60.rotor_dynamic_state(vb, om, u, P, RHO, wind)
+        r_dot, z = uh60.main_rotor_dynamics(vb, om, u, r0, P, RHO, wind)
+        zq = uh60.rotor_state(vb, om, u, Pg, RHO, wind)
+        assert np.abs(np.array(ca.DM(r_dot))).max() < 1e-12
+        np.testing.assert_allclose(np.array(ca.DM(z)).ravel(), np.array(ca.DM(zq)).ravel(), rtol=0, atol=1e-12)
+        w = ca.vertcat(*uh60.wrench(vb, om, u, z, P, RHO, wind, harmonics=(r0[1], r0[2])))
+        wq = ca.vertcat(*uh60.wrench(vb, om, u, zq, Pg, RHO, wind))
+        np.testing.assert_allclose(np.array(ca.DM(w)).ravel(), np.array(ca.DM(wq)).ravel(), rtol=1e-10, atol=1e-7)

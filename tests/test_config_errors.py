@@ -37,7 +37,9 @@ CASES = [
      f"{F}: sytem: unknown key (did you mean 'system'?); valid keys here: system, trim, atmosphere, mission, output"),
     ("unknown-system", "system:\n  cabels: elastic\n", [],
      f"{F}: system.cabels: unknown key (did you mean 'cables'?); valid keys here: cables, "
-     "air_density_slug_ft3, parameters, aero, sas, limits_deg"),
+     "rotor_model, air_density_slug_ft3, parameters, aero, sas, limits_deg"),
+    ("rotor-model", "system:\n  rotor_model: dynamical\n", [],
+     f"{F}: system.rotor_model: expected one of 'quasi_steady' or 'dynamic', got 'dynamical'"),
     ("unknown-segment", SEG3.replace("{channel: xbar, start_s: 5, duration_s",
                                      "{channel: xbar, start_s: 5, duraton_s"), [],
      f"{F}: mission.segments[1].duraton_s: unknown key (did you mean 'duration_s'?); valid keys here: "

@@ -203,7 +203,8 @@ def step_lin(setup):
 
 def _fly_step(setup, x0, K_=K):
     from twinlift import signals
-    s0 = np.r_[x0, setup.trim.u, np.zeros(signals.NY)]
+    from twinlift import simulate
+    s0 = simulate.carried_state(setup.plant, x0, setup.trim.u, setup.a, setup.rho)
     from twinlift import linear
     cmd = linear.operating_point(setup).cmd
     cmds = np.repeat(cmd[:, None], K_, axis=1)

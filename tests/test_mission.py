@@ -2,6 +2,7 @@
 files, the two paths and the schemes, the other examples, and mild model uncertainty."""
 
 import json
+import math
 import subprocess
 import sys
 
@@ -331,3 +332,52 @@ def test_figure_envelope_keeps_each_buckets_first_last_min_and_max(n, kind):
     np.testing.assert_array_equal(tt, t[want])
     np.testing.assert_array_equal(yy, y[want])
     assert plots.envelope(t[:100], y[:100])[0] is not None and len(plots.envelope(t[:100], y[:100])[0]) == 100
+
+
+# ---------------------------------------------------------------- the dynamic rotor (issue 17)
+
+def test_the_dynamic_rotor_plant_starts_at_rest_in_the_trim():
+    """system.rotor_model: dynamic carries each main rotor's Pitt-Peters inflow and tip-path
+    plane in the step (signals.ROTOR_STATES); the run starts with them at rest
+    (system rotor_rest), so a hover hold stays at the trim to rounding for its first seconds
+    (its closed loop is unstable, test below: rounding errors grow at 0.54/s). The quasi-steady
+    plant carries them as zeros, unchanged."""
+    for rm in ("dynamic", "quasi_steady"):
+        m = Mission.from_yaml(EX / "paper_mission.yaml", [f"system.rotor_model={rm}", "mission.segments=[]",
+                                                          "mission.end_time_s=2"])
+        setup = m.prepare(jit=False)
+        assert setup.plant.dynamic == (rm == "dynamic")
+        flight = mission.fly(setup)
+        assert flight.complete
+        cols = list(results.columns())
+        for c in ("phi1", "theta1", "phi2", "theta2", "x4", "y4", "z4"):
+            k = cols.index(c)
+            assert np.abs(flight.data[:, k] - flight.data[0, k]).max() < 1e-9, (rm, c)
+    from twinlift import signals, system
+    s0 = simulate.carried_state(setup.plant, setup.trim.x, setup.trim.u, setup.a, setup.rho)
+    assert not np.any(s0[signals.CARRIED.slice("r")])
+    dyn = system.Plant.of("inelastic", setup.a, "dynamic")
+    s1 = simulate.carried_state(dyn, setup.trim.x, setup.trim.u, setup.a, setup.rho)
+    r = signals.CARRIED.unpack(s1)["r"]
+    # momentum theory: lambda_0 grows as sqrt(T), from 0.0538 at 16,400 lb (docs/uh60.md 11.7) to the
+    # loaded hover's thrust, about 16,400 + 12,300 lb (paper Table 2's cable force)
+    assert r[0] == pytest.approx(0.0538 * math.sqrt(28700 / 16400), rel=0.03) and r[5] == pytest.approx(r[0], rel=1e-6)
+
+
+@pytest.mark.slow
+def test_the_paper_controller_is_unstable_against_the_dynamic_rotor_at_hover():
+    """The finding of docs/uh60.md 11.7, pinned: the closed-loop step linearized at the paper's
+    hover (twinlift.linear.linearize_step) has no unstable root with the quasi-steady plant,
+    and with the dynamic rotor a pair near 2.85 rad/s with real part about +0.54/s (the pitch
+    rates and horizontal velocities of both helicopters): the controller's exact inversion of
+    the quasi-steady rotor does not tolerate the UH-60A's rotor lags (tau_f 0.082 s, inflow
+    0.06-0.08 s)."""
+    from twinlift import linear
+    worst = {}
+    for rm in ("quasi_steady", "dynamic"):
+        setup = Mission.from_yaml(EX / "paper_mission.yaml", [f"system.rotor_model={rm}"]).prepare(jit=False)
+        lin = linear.linearize_step(setup)
+        s = np.log(np.linalg.eigvals(lin.Phi).astype(complex)) / setup.dt
+        worst[rm] = s[np.argmax(s.real)]
+    assert worst["quasi_steady"].real < 1e-4
+    assert 0.3 < worst["dynamic"].real < 0.8 and 2.4 < abs(worst["dynamic"].imag) < 3.3

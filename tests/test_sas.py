@@ -293,3 +293,70 @@ def test_modes_names_a_synthetic_system():
     assert m.zeta == pytest.approx(1.0) and m.tau == pytest.approx(2.0)
     with pytest.raises(KeyError):
         lz.find_mode(ml, "subsidence")  # several match
+
+
+# ------------------------------------------------------ the dynamic rotor (issue 17)
+@pytest.fixture(scope="module")
+def dynamic_hover():
+    return lz.linearize(uh60.load_params(), 0.0, rotor_model="dynamic")
+
+
+@pytest.mark.parametrize("kt", [0.0, 40.0, 100.0])
+def test_the_dynamic_rotor_rests_in_the_quasi_steady_trim_with_the_inflow_gradient(kt):
+    """The Pitt-Peters inflow and tip-path-plane states (uh60.main_rotor_dynamics) have the steady
+    state of the quasi-steady rotor with mr_inflow_gradient = 1: at that model's trim, with the
+    rotor states of uh60.rotor_dynamic_state, all 14 derivatives vanish, and the 9 body
+    derivatives are those of the quasi-steady linearization's trim."""
+    P = uh60.load_params()
+    d = lz.linearize(P, kt, rotor_model="dynamic")
+    q = lz.linearize({**P, "mr_inflow_gradient": 1.0}, kt)
+    assert d.A.shape == (14, 14) and d.state_names[9:] == uh60.ROTOR_DYNAMIC_STATES
+    assert np.abs(d.f0).max() < 1e-9
+    np.testing.assert_allclose(d.x0[:9], q.x0, atol=1e-12)
+    if kt > 0:  # more inflow at the rear: lambda_1c > 0 in forward flight
+        assert d.x0[11] > 0.1 * d.x0[9]
+
+
+def test_dynamic_rotor_time_constants_at_hover_match_their_formulas(dynamic_hover):
+    """Hover, body held (the rotor block of A): the uniform inflow decays at Omega (4 lambda_0 +
+    a sigma/4)/M11 (Pitt-Peters with the thrust change dC_T/dlambda = a sigma/4 of blade-element
+    theory), the cyclic inflow at Omega lambda_0/M22, the tip-path plane at 1/tau_f with
+    tau_f = 2/(D Omega), which is 16/(gamma Omega) for a central hinge (atmosphere-and-envelope
+    notes 5.2-5.3: 0.060, 0.078 and 0.072 s for the UH-60A)."""
+    P = dynamic_hover.P
+    rd = uh60.main_rotor.data(P, P["rho"])
+    lam0 = dynamic_hover.x0[9]
+    assert lam0 == pytest.approx(math.sqrt(0.00581 / 2), rel=0.02)  # hover: sqrt(C_T/2)
+    ev = np.sort(np.linalg.eigvals(dynamic_hover.A[9:, 9:]).real)
+    uniform = rd.omega * (4 * lam0 + rd.lift_slope * rd.sigma / 4) / uh60.PP_M11
+    cyclic = rd.omega * lam0 / uh60.PP_M22
+    tau_f = uh60.flapping_time_constant(P, P["rho"])
+    assert -ev[0] == pytest.approx(uniform, rel=0.01)
+    np.testing.assert_allclose(-ev[1:], np.sort([cyclic, cyclic, 1 / tau_f, 1 / tau_f])[::-1], rtol=1e-6)
+    assert 1 / uniform == pytest.approx(0.060, abs=0.002) and 1 / cyclic == pytest.approx(0.078, abs=0.002)
+    assert tau_f == pytest.approx(0.082, abs=0.001)
+    P0 = {**P, "mr_hinge_offset": 0.0}
+    assert uh60.flapping_time_constant(P0, P["rho"]) == pytest.approx(16 / (rd.lock * rd.omega), rel=1e-12)
+
+
+def test_dynamic_rotor_keeps_the_slow_modes_and_couples_the_fast_ones(dynamic_hover):
+    """Beside the quasi-steady rotor (with the same steady inflow): the modes slower than 1 rad/s
+    move by less than 5 %, the five rotor modes lie beyond 8 rad/s, and the two fast body
+    subsidences of the quasi-steady model (-2.5 and -2.2 /s) become one coupled oscillation
+    with the rotor lag (-2.3 +/- 1.0j /s): the dynamics the controller's quasi-steady design
+    model does not have."""
+    q = lz.linearize({**dynamic_hover.P, "mr_inflow_gradient": 1.0}, 0.0)
+    eq = np.linalg.eigvals(q.A)
+    ed = np.linalg.eigvals(dynamic_hover.A)
+    slow_q = sorted((e for e in eq if 1e-9 < abs(e) < 1.0), key=lambda e: (e.real, e.imag))
+    slow_d = sorted((e for e in ed if 1e-9 < abs(e) < 1.0), key=lambda e: (e.real, e.imag))
+    assert len(slow_q) == len(slow_d) == 6
+    for a, b in zip(slow_q, slow_d):
+        assert abs(a - b) < 0.05 * abs(a), (a, b)
+    assert sum(abs(e) > 8.0 for e in ed) == 5
+    fast_q = [e for e in eq if abs(e) > 1.5]
+    fast_d = [e for e in ed if 1.5 < abs(e) < 8.0]
+    assert len(fast_q) == 2 and all(abs(e.imag) < 1e-9 for e in fast_q)
+    assert len(fast_d) == 2 and all(abs(e.imag) > 0.5 for e in fast_d)
+    names = [m.name for m in lz.modes(dynamic_hover.A, dynamic_hover.state_names, lz.DYNAMIC_MODE_SCALE)]
+    assert sum("inflow" in n or "flapping" in n for n in names) >= 2

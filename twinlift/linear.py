@@ -587,7 +587,7 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     d = ca.MX.sym("d", signals.NU)
     p, pc, a, ac, rho, c, dt = setup.constants()
     sv = signals.CARRIED.unpack(s)
-    x, u_prev, xi = sv["x"], sv["u_prev"], sv["xi"]
+    x, u_prev, xi, r = sv["x"], sv["u_prev"], sv["xi"], sv["r"]
     air = np.zeros(signals.AIR.size)
     air[signals.AIR.slice("plant")] = op.air_plant
     air[signals.AIR.slice("controller")] = op.air_controller
@@ -595,20 +595,26 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     res = law_f(x, u_prev, xi, op.cmd, ai["controller"], pc, ac, rho, c)
     u = res[0] + d
     y = res[4]
-    x2dot0, T, *_ = first_f(x, u, u_prev, ai["plant"], p, a, rho)
-    xn, _ = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0)
+    if st.plant.dynamic:  # the rotor states are states of the step too
+        x2dot0, T, *first = first_f(x, u, u_prev, ai["plant"], p, a, rho, r)
+        xn, _, rn = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0, first[-1], r)
+    else:  # r is carried unchanged: not a coordinate
+        x2dot0, T, *_ = first_f(x, u, u_prev, ai["plant"], p, a, rho)
+        xn, _ = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0)
+        rn = r
     yc = signals.COMMAND.unpack(op.cmd)["yc"]
-    s_next = ca.vertcat(xn, u, xi + dt * (yc - y))
+    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), rn)
     out = ca.vertcat(y, T)
     F = ca.Function("dstep", [s, d], [ca.jacobian(s_next, s), ca.jacobian(s_next, d),
                                       ca.jacobian(out, s), ca.jacobian(out, d)])
-    s0 = np.r_[op.x0, op.u0, np.zeros(signals.NY)]
+    s0 = simulate.carried_state(st.plant, op.x0, op.u0, a, rho, op.air_plant)
     Phi, Gam, Cs, Ds = (np.array(v) for v in F(s0, np.zeros(signals.NU)))
     bs = tangent_basis(op.x0, op.p, op.cables, basis)
     ii = integral_outputs(op)
     n, nu, nx = bs.n, signals.NU, signals.NX
+    nr = signals.NR if st.plant.dynamic else 0
     keep_xi = [nx + nu + k for k in ii]
-    m = n + nu + len(ii)
+    m = n + nu + len(ii) + nr
     T = np.zeros((simulate.NS, m))
     T[:nx, :n] = bs.T
     T[nx:nx + nu, n:n + nu] = np.eye(nu)
@@ -617,5 +623,10 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     L[:n, :nx] = bs.L
     L[n:n + nu, nx:nx + nu] = np.eye(nu)
     L[n + nu + np.arange(len(ii)), keep_xi] = 1.0
-    names = bs.names + tuple(f"{cn}_prev" for cn in signals.CONTROLS) + tuple(f"xi_{signals.OUTPUTS[k]}" for k in ii)
+    if nr:
+        ir = signals.CARRIED.slice("r")
+        T[ir, m - nr:] = np.eye(nr)
+        L[m - nr:, ir] = np.eye(nr)
+    names = (bs.names + tuple(f"{cn}_prev" for cn in signals.CONTROLS) + tuple(f"xi_{signals.OUTPUTS[k]}" for k in ii)
+             + (signals.ROTOR_STATES if nr else ()))
     return StepLinearization(L @ Phi @ T, L @ Gam, Cs @ T, Ds, names, float(dt), bs, op.x0)

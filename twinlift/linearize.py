@@ -45,6 +45,12 @@ from twinlift.trim_single import TrimResult, trim_wrench
 
 STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
 """State order of the linear model (ft/s, rad/s, rad)."""
+ROTOR_MODELS = ("quasi_steady", "dynamic")
+"""``quasi_steady``: the rotor of :func:`twinlift.aero.uh60.rotor_state`; ``dynamic``: the main
+rotor's Pitt-Peters inflow and tip-path-plane flapping as states
+(:func:`twinlift.aero.uh60.main_rotor_dynamics`)."""
+DYNAMIC_STATE_NAMES = STATE_NAMES + uh60.ROTOR_DYNAMIC_STATES
+"""State order with the dynamic rotor: then (lambda0, lambda1s, lambda1c) (-, + down) and (a1, b1) (rad)."""
 STATE_UNITS = ("ft/s", "ft/s", "ft/s", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad")
 BLADE_INPUT_NAMES = ("theta0", "A1s", "B1s", "theta0TR")
 """Blade-angle inputs (rad), paper Eq. 36."""
@@ -60,6 +66,10 @@ STATE_AXIS = {"u": "surge", "v": "sway", "w": "heave", "p": "roll", "q": "pitch"
 #: velocity ~ 1 deg/s of rate ~ 1 deg of attitude (the units of helicopter eigenvector plots;
 #: a helicopter 1 deg off level accelerates at 0.56 ft/s^2, so these are comparable sizes)
 MODE_SCALE = np.array([1.0, 1.0, 1.0] + [math.radians(1.0)] * 6)
+#: the same with the dynamic rotor: an inflow ratio of 0.01 (7 ft/s at the UH-60A's tip speed, a
+#: fifth of the hover inflow) and 1 deg of flapping count as one unit (engineering choice, as
+#: MODE_SCALE: the body modes keep their names, the rotor's are named inflow or flapping)
+DYNAMIC_MODE_SCALE = np.concatenate([MODE_SCALE, [1e-2] * 3, [math.radians(1.0)] * 2])
 
 def rigid_body_rhs(x, F, M, mass, Ixx, Iyy, Izz, Ixz):
     """6-DOF flat-earth rigid-body derivative ``dx/dt`` (CasADi column of 9).
@@ -88,7 +98,7 @@ def rigid_body_rhs(x, F, M, mass, Ixx, Iyy, Izz, Ixz):
     return ca.vertcat(du, dv, dw, dp, dq, dr, dphi, dtheta, dpsi)
 
 
-def helicopter_rhs(x, u, P, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0)):
+def helicopter_rhs(x, u, P, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0), rotor_model="quasi_steady"):
     """``dx/dt`` (CasADi) of one UH-60A for blade angles ``u`` (rad).
 
     Quasi-steady aerodynamics ``uh60.wrench(vb, om, u, uh60.rotor_state(vb, om, u))`` with ``vb``
@@ -96,12 +106,21 @@ def helicopter_rhs(x, u, P, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0
     ``P["Ixx"], P["Iyy"], P["Izz"], P["Ixz"]`` (TM-85890 Table 1 in ``uh60.yaml``), plus the
     external force ``force_ned`` (lb, inertial axes, constant: it keeps its inertial direction
     when the body rotates) applied at ``point_body`` (ft from the c.g., body axes).
+    ``rotor_model="dynamic"``: ``x`` has 14 entries (:data:`DYNAMIC_STATE_NAMES`), the last five
+    the main rotor's states, whose derivatives follow the body's.
     """
+    if rotor_model not in ROTOR_MODELS:
+        raise ValueError(f"rotor_model must be one of {ROTOR_MODELS}, got {rotor_model!r}")
     rho = P["rho"]
     vb = [x[0], x[1], x[2]]
     om = [x[3], x[4], x[5]]
-    z = uh60.rotor_state(vb, om, u, P, rho)
-    Fa, Ma = uh60.wrench(vb, om, u, z, P, rho)
+    if rotor_model == "dynamic":
+        rs = x[9:14]
+        r_dot, z = uh60.main_rotor_dynamics(vb, om, u, rs, P, rho)
+        Fa, Ma = uh60.wrench(vb, om, u, z, P, rho, harmonics=(rs[1], rs[2]))
+    else:
+        z = uh60.rotor_state(vb, om, u, P, rho)
+        Fa, Ma = uh60.wrench(vb, om, u, z, P, rho)
     C = fr.dcm_body_from_ned(x[6], x[7], x[8])
     W = P["weight"]
     f_ext = [sum(C[i][j] * force_ned[j] for j in range(3)) for i in range(3)]
@@ -109,7 +128,8 @@ def helicopter_rhs(x, u, P, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0
     m_ext = [ry * f_ext[2] - rz * f_ext[1], rz * f_ext[0] - rx * f_ext[2], rx * f_ext[1] - ry * f_ext[0]]
     F = [Fa[i] + C[i][2] * W + f_ext[i] for i in range(3)]
     M = [Ma[i] + m_ext[i] for i in range(3)]
-    return rigid_body_rhs(x, F, M, P["weight"] / P["g"], P["Ixx"], P["Iyy"], P["Izz"], P["Ixz"])
+    body = rigid_body_rhs(x, F, M, P["weight"] / P["g"], P["Ixx"], P["Iyy"], P["Izz"], P["Ixz"])
+    return ca.vertcat(body, r_dot) if rotor_model == "dynamic" else body
 
 
 def _freeze(P):
@@ -117,12 +137,12 @@ def _freeze(P):
 
 
 @functools.lru_cache(maxsize=16)
-def _functions(frozen_P, force_ned, point_body):
+def _functions(frozen_P, force_ned, point_body, rotor_model="quasi_steady"):
     """CasADi ``f(x, u)`` and its Jacobians ``(A(x, u), B(x, u))`` for one parameter set and load."""
     P = dict(frozen_P)
-    x = ca.SX.sym("x", 9)
+    x = ca.SX.sym("x", len(DYNAMIC_STATE_NAMES) if rotor_model == "dynamic" else len(STATE_NAMES))
     u = ca.SX.sym("u", 4)
-    f = helicopter_rhs(x, [u[i] for i in range(4)], P, force_ned, point_body)
+    f = helicopter_rhs(x, [u[i] for i in range(4)], P, force_ned, point_body, rotor_model)
     fun = ca.Function("heli_rhs", [x, u], [f])
     jac = ca.Function("heli_jac", [x, u], [ca.jacobian(f, x), ca.jacobian(f, u)])
     return fun, jac
@@ -179,7 +199,8 @@ def trim_state(trim: TrimResult) -> tuple[np.ndarray, np.ndarray]:
 
 
 def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0),
-              inputs="blade", trim: TrimResult | None = None, mode="bank") -> Linearization:
+              inputs="blade", trim: TrimResult | None = None, mode="bank",
+              rotor_model="quasi_steady") -> Linearization:
     """Linearize one helicopter about its trim (hover by default).
 
     Parameters
@@ -200,22 +221,35 @@ def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.
         :func:`~twinlift.trim_single.trim_wrench` (same ``P``, force and point).
     mode : {"bank", "sideslip", "auto"}
         Trim mode passed to ``trim_wrench``.
+    rotor_model : {"quasi_steady", "dynamic"}
+        :data:`ROTOR_MODELS`. The dynamic rotor's trim is the quasi-steady trim with the steady
+        inflow gradient (``mr_inflow_gradient = 1``, its steady state), with the rotor states of
+        :func:`twinlift.aero.uh60.rotor_dynamic_state`; the state is then
+        :data:`DYNAMIC_STATE_NAMES` (use ``modes(A, lin.state_names, DYNAMIC_MODE_SCALE)``).
     """
     if inputs not in ("blade", "stick"):
         raise ValueError(f"inputs must be 'blade' or 'stick', got {inputs!r}")
+    if rotor_model not in ROTOR_MODELS:
+        raise ValueError(f"rotor_model must be one of {ROTOR_MODELS}, got {rotor_model!r}")
     P = uh60.load_params() if P is None else P
     force_ned = tuple(map(float, force_ned))
     point_body = tuple(map(float, point_body))
+    P_trim = {**P, "mr_inflow_gradient": 1.0} if rotor_model == "dynamic" else P
     if trim is None:
-        trim = trim_wrench(P, airspeed_kt=airspeed_kt, force_ned=force_ned, point_body=point_body, mode=mode)
+        trim = trim_wrench(P_trim, airspeed_kt=airspeed_kt, force_ned=force_ned, point_body=point_body, mode=mode)
     x0, u0 = trim_state(trim)
-    fun, jac = _functions(_freeze(P), force_ned, point_body)
+    names = STATE_NAMES
+    if rotor_model == "dynamic":
+        r0 = uh60.rotor_dynamic_state(list(x0[:3]), list(x0[3:6]), list(u0), P, P["rho"])
+        x0 = np.concatenate([x0, np.array(ca.DM(r0)).ravel()])
+        names = DYNAMIC_STATE_NAMES
+    fun, jac = _functions(_freeze(P), force_ned, point_body, rotor_model)
     A, Bb = (np.array(m) for m in jac(x0, u0))
     f0 = np.array(fun(x0, u0)).ravel()
     L, _ = uh60.mixing(P)
     Bs = Bb @ L
-    B, names = (Bb, BLADE_INPUT_NAMES) if inputs == "blade" else (Bs, STICK_INPUT_NAMES)
-    return Linearization(A=A, B=B, state_names=STATE_NAMES, input_names=names, inputs=inputs,
+    B, in_names = (Bb, BLADE_INPUT_NAMES) if inputs == "blade" else (Bs, STICK_INPUT_NAMES)
+    return Linearization(A=A, B=B, state_names=names, input_names=in_names, inputs=inputs,
                          B_blade=Bb, B_stick=Bs, L=L, x0=x0, u0=u0, f0=f0, trim=trim, P=P,
                          force_ned=force_ned, point_body=point_body)
 
@@ -280,7 +314,7 @@ class Mode:
 
 
 GROUPS = {"surge": ("u",), "sway": ("v",), "heave": ("w",), "roll": ("p", "phi"), "pitch": ("q", "theta"),
-          "yaw": ("r",), "heading": ("psi",)}
+          "yaw": ("r",), "heading": ("psi",), "inflow": ("lambda0", "lambda1s", "lambda1c"), "flapping": ("a1", "b1")}
 """State groups by physical axis, used to name modes (heading ``psi`` only when nothing else moves)."""
 SECOND_AXIS_SHARE = 0.25
 """Share from which a second axis enters a mode's name."""

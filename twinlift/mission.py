@@ -105,7 +105,7 @@ class Mission:
     def plant(self) -> system.Plant:
         """The structure: the cable model and the UH-60 model options of the data
         (system.Plant.of; the other data are run-time inputs)."""
-        return system.Plant.of(self.config.system.cables, self.aero)
+        return system.Plant.of(self.config.system.cables, self.aero, self.config.system.rotor_model)
 
     @property
     def parameters(self) -> dict:
@@ -520,7 +520,8 @@ def fly(setup: Setup, sinks=(), path: str = "fused", progress=None, stop_flag=No
     K = st.chunk
     ncols = len(results.columns())
     data = np.empty((setup.n_steps + 1, ncols))  # preallocated: no copy at the end
-    s = np.r_[setup.trim.x, setup.trim.u, np.zeros(signals.NY)]
+    s = simulate.carried_state(st.plant, setup.trim.x, setup.trim.u, setup.a, setup.rho,
+                               setup.air(np.zeros(1))[signals.AIR.slice("plant"), 0])
     gen = setup.command_generator()
     monitor = _Monitor(setup)
     t0 = time.perf_counter()

@@ -177,10 +177,15 @@ def air_point(name: str) -> slice:
 
 
 # ---------------------------------------------------------------- the closed-loop step
+#: the dynamic main rotor's states of helicopter n = 1, 2 (twinlift.aero.uh60.ROTOR_DYNAMIC_STATES:
+#: induced inflow lambda0, lambda1s, lambda1c, + down, and the tip-path plane a1, b1, rad)
+ROTOR_STATES = tuple(f"{r}_{n}" for n in (1, 2) for r in ("lambda0", "lambda1s", "lambda1c", "a1", "b1"))
+NR = len(ROTOR_STATES)
 #: carried state s of the closed loop: x (48), the lagged control u(t - dt) (8), the
-#: outer loop's integral states (14)
+#: outer loop's integral states (14), the dynamic rotor's states (10; carried unchanged by
+#: the quasi-steady plant: system.Plant.rotor_model)
 CARRIED = Layout([("x", STATE), ("u_prev", tuple(f"{c}_prev" for c in CONTROLS)),
-                  ("xi", tuple(f"xi_{y}" for y in OUTPUTS))])
+                  ("xi", tuple(f"xi_{y}" for y in OUTPUTS)), ("r", ROTOR_STATES)])
 #: per-step command input: yc, yc', yc'' (Eqs. 58, 60-62)
 COMMAND = Layout([("yc", OUTPUTS), ("ycd", tuple(f"{y}_dot" for y in OUTPUTS)),
                   ("ycdd", tuple(f"{y}_ddot" for y in OUTPUTS))])

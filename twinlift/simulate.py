@@ -57,6 +57,18 @@ PER_STEP = ("cmd", "air")
 RUN_CONSTANTS = STEP_INPUTS[3:]
 
 
+def carried_state(plant: system.Plant, x, u, a, rho, air_plant=None) -> np.ndarray:
+    """The carried state s (signals.CARRIED) of a run that starts at rest in (x, u): the
+    trim's control as the lagged one, zero integral states and, for the dynamic plant, its
+    rotor states at rest (system's rotor_rest; zeros for the quasi-steady plant, which
+    carries them unchanged). air_plant: the plant's air input at the start (still air if None)."""
+    r = np.zeros(signals.NR)
+    if plant.dynamic:
+        air = system.still_air() if air_plant is None else np.asarray(air_plant, float)
+        r = np.array(system.functions(plant)["rotor_rest"](x, u, a, rho, air)).ravel()
+    return np.r_[np.asarray(x, float), np.asarray(u, float), np.zeros(signals.NY), r]
+
+
 def pack_ctrl(**parts) -> np.ndarray:
     """The control-parameter vector (signals.CTRL); weights default to 1 (Eq. 57)."""
     parts.setdefault("weights", np.ones(signals.NY))
@@ -75,6 +87,8 @@ FLAPPING = ("lagged", "physical")
 
 
 def step_name(plant: system.Plant, scheme: str, flapping: str, design: str, outputs: str) -> str:
+    if plant.dynamic:  # the plant's rotor has its own states: no lagged or physical flapping
+        return f"step_{plant.cables}_{scheme}_dynamic_{design}_{outputs}"
     return f"step_{plant.cables}_{scheme}_{flapping}_{design}_{outputs}"
 
 
@@ -161,9 +175,12 @@ def _rotor(f, flapping, u, u_prev, a, rho, air):
 def plant_first_stage(plant: system.Plant, flapping: str = "lagged", name: str = "plant_first") -> ca.Function:
     """SX function of the plant at the step's start: (x, u, u_prev, air, p, a, rho) ->
     (x2', T, flapping, load aerodynamic force, cable-length error, rotor powers): the
-    integrator's first stage and the outputs recorded for the step."""
+    integrator's first stage and the outputs recorded for the step. The dynamic plant
+    (plant.rotor_model) takes the rotor states r as one more input and gives r' too."""
     if flapping not in FLAPPING:
         raise ValueError(f"flapping must be one of {FLAPPING}, got {flapping!r}")
+    if plant.dynamic:
+        return _dynamic_first_stage(plant, name)
     f = system.functions(plant)
     x, u, u_prev, air, p, a, rho = _plant_symbols()
     z0 = _rotor(f, flapping, u, u_prev, a, rho, air)(x, 0.0)
@@ -177,12 +194,66 @@ def plant_first_stage(plant: system.Plant, flapping: str = "lagged", name: str =
                        ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power"])
 
 
+def _dynamic_first_stage(plant, name):
+    """plant_first_stage of the dynamic plant: (x, u, u_prev, air, p, a, rho, r) -> (x2', T,
+    flapping, load aerodynamic force, cable-length error, rotor powers, r'). The rotor follows
+    the control held over the step (u); u_prev is not used."""
+    f = system.functions(plant)
+    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    r = ca.SX.sym("r", signals.NR)
+    r_dot, z0, hm = f["rotor_dynamics"](x, u, r, a, rho, air)
+    x2dot0, T, w, power = f["accel_h"](x, u, z0, hm, p, a, rho, air)
+    len_err = model.fn("length_error")(x[:signals.NX1], p)
+    nz = system.NZ
+    flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
+    return ca.Function(name, [x, u, u_prev, air, p, a, rho, r], [x2dot0, T, flap, w[18:21], len_err, power, r_dot],
+                       ["x", "u", "u_prev", "air", "p", "a", "rho", "r"],
+                       ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power", "r_dot"])
+
+
+def _dynamic_rest(plant, scheme, name):
+    """plant_rest of the dynamic plant: (x, u, u_prev, air, p, a, rho, dt, x2' and r' of the
+    first stage, r) -> (x_next, drift, r_next): the rotor states are integrated with the
+    velocities (the scheme's second-order part), by the same stages."""
+    f = system.functions(plant)
+    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    dt = ca.SX.sym("dt")
+    x2dot0 = ca.SX.sym("x2dot0", signals.NX - signals.NX1)
+    r = ca.SX.sym("r", signals.NR)
+    r_dot0 = ca.SX.sym("r_dot0", signals.NR)
+    n2 = signals.NX - signals.NX1
+    x1, x2e = x[:signals.NX1], ca.vertcat(x[signals.NX1:], r)
+
+    def kin(x1_, x2e_):
+        return ca.mtimes(model.fn("E")(x1_), x2e_[:n2])
+
+    def acc(x1_, x2e_, tau):
+        if x1_ is x1 and x2e_ is x2e:
+            return ca.vertcat(x2dot0, r_dot0)
+        xs = ca.vertcat(x1_, x2e_[:n2])
+        rs = x2e_[n2:]
+        rd, z, hm = f["rotor_dynamics"](xs, u, rs, a, rho, air)
+        return ca.vertcat(f["accel_h"](xs, u, z, hm, p, a, rho, air)[0], rd)
+
+    x1n, x2en = integrators.step(kin, acc, x1, x2e, dt, scheme)
+    xn = ca.vertcat(x1n, x2en[:n2])
+    drift = model.fn("length_error")(x1n, p)
+    if plant.cables == "inelastic":
+        xn = model.projection_function()(xn, p)
+    return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0, r_dot0, r], [xn, drift, x2en[n2:]],
+                       ["x", "u", "u_prev", "air", "p", "a", "rho", "dt", "x2dot0", "r_dot0", "r"],
+                       ["x_next", "drift", "r_next"])
+
+
 def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",
                name: str = "plant_rest") -> ca.Function:
     """SX function of the rest of the plant's step: (x, u, u_prev, air, p, a, rho, dt, x2'
     of the first stage) -> (x_next, drift): the other stages of the scheme
     (twinlift.integrators), and, for inelastic cables, the projection onto the constraints
-    (twinlift.model); drift is each cable's length error before the projection."""
+    (twinlift.model); drift is each cable's length error before the projection. The
+    dynamic plant: :func:`_dynamic_rest`."""
+    if plant.dynamic:
+        return _dynamic_rest(plant, scheme, name)
     f = system.functions(plant)
     x, u, u_prev, air, p, a, rho = _plant_symbols()
     dt = ca.SX.sym("dt")
@@ -208,7 +279,7 @@ def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
                        ["x", "u", "u_prev", "air", "p", "a", "rho", "dt", "x2dot0"], ["x_next", "drift"])
 
 
-def _join(law_f, first_f, rest_f, name: str, h_sizes=None) -> ca.Function:
+def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False) -> ca.Function:
     """The MX step over its three parts (callables): (s, cmd, air, p, pc, a, ac, rho, c, dt)
     -> (s_next, out); with h_sizes (the hoisted parts of step_parts_hoisted), one more input
     h, the three parts' run-constant values one after the other."""
@@ -234,13 +305,17 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None) -> ca.Function:
             return lambda *args: f(*args, hk)
         law_f, first_f, rest_f = (with_h(f, hk) for f, hk in zip((law_f, first_f, rest_f), hs))
     sv = signals.CARRIED.unpack(s)
-    x, u_prev, xi = sv["x"], sv["u_prev"], sv["xi"]
+    x, u_prev, xi, r = sv["x"], sv["u_prev"], sv["xi"], sv["r"]
     ai = signals.AIR.unpack(air)
     u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac, rho, c)
-    x2dot0, T, flap, f_load, len_err, power = first_f(x, u, u_prev, ai["plant"], p, a, rho)
-    xn, drift = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0)
+    if dynamic:
+        x2dot0, T, flap, f_load, len_err, power, r_dot0 = first_f(x, u, u_prev, ai["plant"], p, a, rho, r)
+        xn, drift, r = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0, r_dot0, r)
+    else:  # r carried as it is
+        x2dot0, T, flap, f_load, len_err, power = first_f(x, u, u_prev, ai["plant"], p, a, rho)
+        xn, drift = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0)
     yc = signals.COMMAND.unpack(cmd)["yc"]
-    s_next = ca.vertcat(xn, u, xi + dt * (yc - y))
+    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r)
     out = ca.vertcat(u, u_in, u_out, dd, T, flap, y, ydot, v, fstar, f_load, len_err, sat,
                      ca.reshape(D, -1, 1), power, drift)
     return ca.Function(name, ins, [s_next, out], names, ["s_next", "out"])
@@ -256,7 +331,7 @@ def step_parts(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
     return compiled.Parts([lambda: control_law(design, outputs, name=f"{name}_law", options=plant.options),
                            lambda: plant_first_stage(plant, flapping, name=f"{name}_first"),
                            lambda: plant_rest(plant, scheme, flapping, name=f"{name}_rest")],
-                          lambda parts: _join(*parts, name))
+                          lambda parts: _join(*parts, name, dynamic=plant.dynamic))
 
 
 def hoist(f: ca.Function) -> tuple[ca.Function, ca.Function]:
@@ -298,7 +373,7 @@ def step_parts_hoisted(plant: system.Plant, scheme: str = "paper", flapping: str
     builders = [split(k, make) for k, make in enumerate(base.parts)]
 
     def glue(cores):
-        return _join(*cores, name, [int(f.size1_in(f.n_in() - 1)) for f in cores])
+        return _join(*cores, name, [int(f.size1_in(f.n_in() - 1)) for f in cores], dynamic=plant.dynamic)
 
     def par() -> ca.Function:
         for b in builders:

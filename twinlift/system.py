@@ -72,6 +72,9 @@ def body_rotations(x1):
     return [R[3 * n:3 * n + 3, :] for n in range(4)]
 
 
+ROTOR_MODELS = ("quasi_steady", "dynamic")
+
+
 @dataclass(frozen=True)
 class Plant:
     """The structure of the system: what changes the equations, not the numbers.
@@ -86,27 +89,44 @@ class Plant:
 
     cables: str = "inelastic"
     options: tuple | None = None
+    #: "quasi_steady" (the paper's rotor, Eqs. 39-41) or "dynamic": each main rotor's
+    #: Pitt-Peters inflow and tip-path plane as states (uh60.main_rotor_dynamics, carried in
+    #: the step's s as "r"); the dynamic plant's steady state, and so its trim, is the
+    #: quasi-steady rotor with the steady inflow gradient (mr_inflow_gradient = 1), which its
+    #: quasi-steady functions (rotor_state, xdot, affine_qs: the trim's) therefore use
+    rotor_model: str = "quasi_steady"
+
+    def __post_init__(self):
+        if self.rotor_model not in ROTOR_MODELS:
+            raise ValueError(f"rotor_model must be one of {ROTOR_MODELS}, got {self.rotor_model!r}")
 
     @classmethod
-    def of(cls, cables: str, a) -> "Plant":
+    def of(cls, cables: str, a, rotor_model: str = "quasi_steady") -> "Plant":
         """The plant with the model options of the aerodynamic data vector `a` (AERO)."""
         a = np.asarray(a, float).ravel()
-        return cls(cables, tuple((n, float(a[_OPTION_INDEX[n]])) for n in uh60.MODEL_OPTIONS))
+        return cls(cables, tuple((n, float(a[_OPTION_INDEX[n]])) for n in uh60.MODEL_OPTIONS), rotor_model)
+
+    @property
+    def dynamic(self) -> bool:
+        return self.rotor_model == "dynamic"
 
     def key(self) -> str:
         """What the compiled code depends on besides its options (the compile cache key)."""
+        rm = ";rotor_model=dynamic" if self.dynamic else ""
         if self.options is None:
-            return f"cables={self.cables}"
-        return f"cables={self.cables};" + ",".join(f"{n}={v!r}" for n, v in self.options)
+            return f"cables={self.cables}{rm}"
+        return f"cables={self.cables}{rm};" + ",".join(f"{n}={v!r}" for n, v in self.options)
 
     def aero(self, a):
         """The aerodynamic data vector `a` (symbolic) with the options' entries replaced by
         this plant's values (unchanged when options is None)."""
-        if self.options is None:
+        if self.options is None and not self.dynamic:
             return a
         b = (ca.MX if isinstance(a, ca.MX) else ca.SX)(a)  # a copy: the caller's symbol stays as it is
-        for n, v in self.options:
+        for n, v in self.options or ():
             b[_OPTION_INDEX[n]] = v
+        if self.dynamic:  # the quasi-steady limit of the dynamic rotor
+            b[_OPTION_INDEX["mr_inflow_gradient"]] = 1.0
         return b
 
     def check(self, a, what: str = "the aerodynamic data") -> None:
@@ -139,10 +159,11 @@ def _body_motion(x, n: int):
     return R, ca.mtimes(R.T, x2[6 * n:6 * n + 3]), x2[6 * n + 3:6 * n + 6]
 
 
-def wrench_expr(x, u, z, a, rho, air):
+def wrench_expr(x, u, z, a, rho, air, harmonics=None):
     """(w (24), power (4)): the aerodynamic force (inertial axes) and moment (body axes) at
     each c.g. for the rotor states z, and the main- and tail-rotor shaft powers of both
-    helicopters (ft lb/s)."""
+    helicopters (ft lb/s). harmonics: (lambda_1s, lambda_1c) of each main rotor (4) when
+    its inflow is dynamic (rotor_dynamics_expr)."""
     P_heli, P_load, P_bar = aero_tables(a)
     parts, power = [], []
     for n in range(4):
@@ -150,7 +171,8 @@ def wrench_expr(x, u, z, a, rho, air):
         if n < 2:
             wind = _helicopter_air(n, air, R)
             zn, un = z[NZ * n:NZ * (n + 1)], u[4 * n:4 * n + 4]
-            F, M, p_mr, p_tr = uh60.wrench_and_power(vb, om, un, zn, P_heli, rho, wind)
+            hm = None if harmonics is None else (harmonics[2 * n], harmonics[2 * n + 1])
+            F, M, p_mr, p_tr = uh60.wrench_and_power(vb, om, un, zn, P_heli, rho, wind, hm)
             power += [p_mr, p_tr]
         elif n == 2:
             F, M = bar.force(vb - ca.mtimes(R.T, air[signals.air_point("bar")]), P_bar, rho), ca.SX.zeros(3)
@@ -167,6 +189,34 @@ def rotor_state_expr(x, u, a, rho, air):
     for n in range(2):
         R, vb, om = _body_motion(x, n)
         out.append(uh60.rotor_state(vb, om, u[4 * n:4 * n + 4], P_heli, rho, _helicopter_air(n, air, R)))
+    return ca.vertcat(*out)
+
+
+def rotor_dynamics_expr(x, u, r, a, rho, air):
+    """(r' (NR), z (2 NZ), harmonics (4)) of the dynamic main rotors (uh60.main_rotor_dynamics)
+    for the rotor states r (signals.ROTOR_STATES): their derivatives, the rotor state for
+    wrench_expr and the inflow harmonics (lambda_1s, lambda_1c) of each helicopter."""
+    P_heli = aero_tables(a)[0]
+    k = len(uh60.ROTOR_DYNAMIC_STATES)
+    rd, zs, hm = [], [], []
+    for n in range(2):
+        R, vb, om = _body_motion(x, n)
+        rn = r[k * n:k * (n + 1)]
+        d, zn = uh60.main_rotor_dynamics(vb, om, u[4 * n:4 * n + 4], rn, P_heli, rho, _helicopter_air(n, air, R))
+        rd.append(d)
+        zs.append(zn)
+        hm += [rn[1], rn[2]]
+    return ca.vertcat(*rd), ca.vertcat(*zs), ca.vertcat(*hm)
+
+
+def rotor_rest_expr(x, u, a, rho, air):
+    """r (NR): the dynamic rotors' states at rest in the flight state (x, u) (the steady
+    inflow gradient's inflow and flapping, uh60.rotor_dynamic_state): the initial r of a run."""
+    P_heli = aero_tables(a)[0]
+    out = []
+    for n in range(2):
+        R, vb, om = _body_motion(x, n)
+        out.append(uh60.rotor_dynamic_state(vb, om, u[4 * n:4 * n + 4], P_heli, rho, _helicopter_air(n, air, R)))
     return ca.vertcat(*out)
 
 
@@ -198,6 +248,26 @@ class _Functions:
         w, power = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
         return ca.Function("wrench", [x, u, z, a, rho, air], [w, power],
                            ["x", "u", "z", "a", "rho", "air"], ["w", "power"])
+
+    def _rotor_dynamics(self):
+        x, u, _, p, a, rho, air = _symbols()
+        r = ca.SX.sym("r", signals.NR)
+        rd, z, hm = rotor_dynamics_expr(x, u, r, self.plant.aero(a), rho, air)
+        return ca.Function("rotor_dynamics", [x, u, r, a, rho, air], [rd, z, hm],
+                           ["x", "u", "r", "a", "rho", "air"], ["r_dot", "z", "harmonics"])
+
+    def _rotor_rest(self):
+        x, u, _, _, a, rho, air = _symbols()
+        return ca.Function("rotor_rest", [x, u, a, rho, air], [rotor_rest_expr(x, u, self.plant.aero(a), rho, air)],
+                           ["x", "u", "a", "rho", "air"], ["r"])
+
+    def _accel_h(self):
+        x, u, z, p, a, rho, air = _symbols()
+        hm = ca.SX.sym("harmonics", 4)
+        w, power = wrench_expr(x, u, z, self.plant.aero(a), rho, air, hm)
+        x2dot, T = model.accelerations(x, w, p, self.plant.cables)
+        return ca.Function("accel_h", [x, u, z, hm, p, a, rho, air], [x2dot, T, w, power],
+                           ["x", "u", "z", "harmonics", "p", "a", "rho", "air"], ["x2dot", "T", "w", "power"])
 
     def _affine(self):
         x, u, z, p, a, rho, air = _symbols()
@@ -251,6 +321,9 @@ def functions(plant: Plant) -> _Functions:
                 rotor state follows u) and linearized about u0: r + S u = r(u0) + dr/du(u0) (u - u0)
     accel       (x, u, z, p, a, rho, air) -> (x2dot, T)
     xdot        (x, u, p, a, rho, air) -> (xdot, T, z)   the physical (un-lagged) model
+    rotor_dynamics (x, u, r, a, rho, air) -> (r_dot, z, harmonics)   the dynamic rotors
+    rotor_rest  (x, u, a, rho, air) -> r                 their states at rest
+    accel_h     (x, u, z, harmonics, p, a, rho, air) -> (x2dot, T, w, power)   with inflow harmonics
     """
     return _Functions(plant)
 

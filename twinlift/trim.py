@@ -503,7 +503,7 @@ def settle(plant: system.Plant, mb: dict, rho: float, start: TwinTrim, ctrl_vect
     att0 = start.attitudes
     x0 = configuration.hover_state(mb, attitudes=((att0[0], att0[1]), (att0[2], att0[3])),
                                    load_position=load_position, psi_bar=psi_bar)
-    s = np.r_[x0, start.u, np.zeros(signals.NY)]
+    s = simulate.carried_state(plant, x0, start.u, a, rho)
     ref = TwinTrim(attitudes=start.attitudes, u=start.u, x=x0, z=start.z, T=start.T,
                    residual=np.nan, residual_equations=np.nan, sticks=start.sticks, limits_hit=[])
     c = ctrl_vector_fn(ref)

@@ -266,7 +266,8 @@ def _main_rotor_state(vb, om, u, P, rho):
         a = a_c + a_l * (lam / B)
         ct = ct0 + ct1 * lam
         return a, lam, rotor.profile_drag(ct, rd), ct
-    fs1 = rotor.flapping_system(_with_gradient(kin_e, 1.0), u[0], u[1], u[2], rd_e)
+    # unit g: the harmonics (per unit r/R) are those of the real disk also on the equivalent rotor
+    fs1 = rotor.flapping_system(kin_e._replace(pb=kin_e.pb + kin.muy, qb=kin_e.qb - kin.mux), u[0], u[1], u[2], rd_e)
     hs2 = 2.0 * rd_e.hs
     f0_g = fs1.f0 - fs.f0 + ca.vertcat(0.0, hs2 * kin.muy, hs2 * kin.mux)
     a_g = ca.solve(fs.K, f0_g)
@@ -323,12 +324,17 @@ def _rotor_loads(kin, theta0, A1, B1, a, lam, delta, rd, rho, B, twist_deg):
     return ld._replace(fx=ld.fx + fx, fy=ld.fy + fy, torque=ld.torque + q)
 
 
-def _main_rotor_body_loads(vb, om, u, a, lam, delta, P, rho):
-    """:func:`main_rotor.body_loads` with tip loss, kappa and the inflow gradient: ``(F, M, loads, kin)``."""
+def _main_rotor_body_loads(vb, om, u, a, lam, delta, P, rho, harmonics=None):
+    """:func:`main_rotor.body_loads` with tip loss, kappa and the inflow gradient: ``(F, M, loads, kin)``.
+    harmonics: the induced inflow's ``(lambda_1s, lambda_1c)`` when they are states
+    (:func:`main_rotor_dynamics`), instead of the option's steady ones."""
     kin = main_rotor.kinematics(vb, om, P)
     rd = main_rotor.data(P, rho)
-    grad = _inflow_gradient(kin, lam, P)
-    kin_l = kin if grad is None else _with_gradient(kin, grad[0])
+    if harmonics is not None:
+        kin_l = kin._replace(pb=kin.pb - harmonics[0], qb=kin.qb - harmonics[1])
+    else:
+        grad = _inflow_gradient(kin, lam, P)
+        kin_l = kin if grad is None else _with_gradient(kin, grad[0])
     ld = _rotor_loads(kin_l, u[0], u[1], u[2], a, lam, delta, rd, rho, P["mr_tip_loss"], P["mr_twist_deg"])
     dq = _kappa_torque(P, "mr", ld, kin.muz - lam, rd.radius)
     if dq is not None:
@@ -429,7 +435,108 @@ def rotor_state(vb, om, u, P, rho, wind=None):
     return ca.vertcat(a[0], a[1], a[2], at[1], at[2], at[0], lam, lam_t, delta, delta_t, i_hs)
 
 
-def _evaluate(vb, om, u, z, P, rho, wind=None):
+#: states of the dynamic main rotor (:func:`main_rotor_dynamics`): the induced inflow
+#: (+ down; harmonics per unit r/R, psi from the tail) and the tip-path plane (shaft axes, rad)
+ROTOR_DYNAMIC_STATES = ("lambda0", "lambda1s", "lambda1c", "a1", "b1")
+#: Pitt-Peters apparent masses: the "corrected" M11 = 128/(75 pi) and M22 = M33 = 16/(45 pi)
+#: (Pitt & Peters, Vertica 5, 1981; MBDyn DynamicInflowRotor and J-GenHel use the same)
+PP_M11 = 128.0 / (75.0 * math.pi)
+PP_M22 = 16.0 / (45.0 * math.pi)
+
+
+def flapping_time_constant(P, rho):
+    """``tau_f = 2/(D Omega)`` s, ``D = (gamma/2) ((1 - eps)^4/4 + eps (1 - eps)^3/3)``: the first-order
+    tip-path-plane lag of the main rotor with its hinge offset (the aerodynamic flap damping
+    about the hinge); ``16/(gamma Omega)`` for a central hinge (``eps = 0``)."""
+    rd = main_rotor.data(P, rho)
+    e = rd.eps
+    d = rd.lock / 2 * ((1 - e) ** 4 / 4 + e * (1 - e) ** 3 / 3)
+    return 2.0 / (d * rd.omega)
+
+
+def main_rotor_dynamics(vb, om, u, r, P, rho, wind=None):
+    """``(dr/dt, z)``: the main rotor with dynamic inflow and tip-path-plane flapping.
+
+    ``r`` = :data:`ROTOR_DYNAMIC_STATES`. Inflow: Pitt-Peters in the ``V L^-1`` form (docs/uh60.md
+    11.7), ``M dnu/dt / Omega + V L^-1 nu = (C_T, 0, 0)`` with ``nu = (lambda_0, lambda_1s,
+    lambda_1c)``, ``M = diag(M11, M22, M22)``, ``V = diag(V_T, V_m, V_m)``, ``V_T = sqrt(mu^2 +
+    lambda^2)``, ``V_m = (mu^2 + lambda (lambda + lambda_0))/V_T`` (``lambda = lambda_0 - mu_z`` the total
+    inflow, + down) and ``L`` in shaft axes: Pitt-Peters' wind-axis matrix turned by the in-plane
+    flow direction, ``X = tan(chi/2)`` along it (components ``mu_x, mu_y`` over ``V_T + abs(lambda)``).
+    The aerodynamic-moment forcing ``C_L, C_M`` is left out, as in ``mr_inflow_gradient``, so the
+    steady state is exactly that option's inflow. Flapping: ``tau_f d(a1, b1)/dt = (a1, b1)_qs -
+    (a1, b1)`` (:func:`flapping_time_constant`), ``(a1, b1)_qs`` the quasi-steady flapping at the
+    current inflow states; coning ``a0`` quasi-steady (its mode is an oscillation near 1/rev).
+    The thrust ``C_T`` is that of the blade element with these flapping and inflow states.
+
+    ``z`` is the rotor state (:data:`Z_NAMES`) for :func:`wrench` with
+    ``harmonics=(r[1], r[2])``: the main rotor's from ``r``, the tail rotor's and the stabilator's
+    quasi-steady. In a steady state ``dr/dt = 0``, ``z`` is :func:`rotor_state`'s with
+    ``mr_inflow_gradient = 1``. The induced-power factor in the inflow (``mr_kappa`` with
+    ``kappa_in_inflow = 1``, :func:`_solve_inflow_kappa`) scales the forcing to ``kappa C_T``, with
+    ``V_T`` of the ideal inflow ``lambda_0/kappa - mu_z``: the same steady state."""
+    vb, om, u = fr.components(vb, "vb"), fr.components(om, "om"), fr.components(u, "u", 4)
+    kappa = 1.0 + P["kappa_in_inflow"] * (P["mr_kappa"] - 1.0)
+    lam0, l1s, l1c, a1, b1 = (r[i] for i in range(5))
+    loc = _local(vb, wind)
+    kin = main_rotor.kinematics(loc["mr"], om, P)
+    rd = main_rotor.data(P, rho)
+    B = P["mr_tip_loss"]
+    lam = kin.muz - lam0  # total inflow ratio, + up (the quasi-steady model's lambda)
+    # the harmonics enter the blade element as hub rates; the gyroscopic terms keep the true rates
+    kin_e, rd_e = _lift_rotor(kin._replace(pb=kin.pb - l1s, qb=kin.qb - l1c), rd, B, P["mr_twist_deg"])
+    fs = rotor.flapping_system(kin_e, u[0], u[1], u[2], rd_e)
+    hs2 = 2.0 * rd_e.hs
+    rhs = fs.f0 + ca.vertcat(0.0, -hs2 * l1s, hs2 * l1c) + fs.fl * (lam / B)
+    a_qs = ca.solve(fs.K, rhs)
+    a0 = (rhs[0] - fs.K[0, 1] * a1 - fs.K[0, 2] * b1) / fs.K[0, 0]
+    k_e = rd_e.lift_slope * rd_e.sigma / 2
+    ct = B**4 * k_e * (fs.t0 + fs.ta[0] * a0 + fs.ta[1] * a1 + fs.ta[2] * b1) + B**3 * k_e * fs.tl * lam
+    # Pitt-Peters
+    e2 = P["eps_inflow"] * P["eps_inflow"]
+    lam_pp = -lam
+    mu2 = kin.mux * kin.mux + kin.muy * kin.muy
+    v_t = ca.sqrt(mu2 + lam_pp * lam_pp + e2)
+    v_m = (mu2 + lam_pp * (lam_pp + lam0)) / v_t
+    if _is_number(kappa, 1.0):
+        v_t0, f_t = v_t, ct
+    else:
+        lam_ideal = lam0 / kappa - kin.muz
+        v_t0, f_t = ca.sqrt(mu2 + lam_ideal * lam_ideal + e2), kappa * ct
+    den = v_t + ca.sqrt(lam_pp * lam_pp + e2)
+    xx, xy = kin.mux / den, kin.muy / den
+    c = 15.0 * math.pi / 64.0
+    x2 = xx * xx + xy * xy
+    # rows/columns (lambda_0, lambda_1s, lambda_1c); the flight direction is (-X_y, X_x) in (1s, 1c)
+    L = ca.blockcat([[0.5, c * xy, -c * xx],
+                     [-c * xy, 2 * (1 + x2) - 4 * xy * xy, 4 * xx * xy],
+                     [c * xx, 4 * xx * xy, 2 * (1 + x2) - 4 * xx * xx]])
+    nu = ca.vertcat(lam0, l1s, l1c)
+    w = ca.solve(L, nu)
+    omega = rd.omega
+    nu_dot = omega * ca.vertcat((f_t - v_t0 * w[0]) / PP_M11, -v_m * w[1] / PP_M22, -v_m * w[2] / PP_M22)
+    tau = flapping_time_constant(P, rho)
+    r_dot = ca.vertcat(nu_dot, (a_qs[1] - a1) / tau, (a_qs[2] - b1) / tau)
+    at, lam_t, delta_t, _ = _tail_rotor_state(loc["tr"], om, u, P, rho)
+    i_hs = controls.stabilator_incidence(_forward_airspeed_kt(loc["fus"]), controls.collective_stick(u[0], P),
+                                         om[1], P)
+    z = ca.vertcat(a0, a1, b1, at[1], at[2], at[0], lam, lam_t, rotor.profile_drag(ct, rd), delta_t, i_hs)
+    return r_dot, z
+
+
+def rotor_dynamic_state(vb, om, u, P, rho, wind=None):
+    """The steady dynamic-rotor state ``r`` (:data:`ROTOR_DYNAMIC_STATES`) for a flight condition:
+    the inflow and flapping of :func:`rotor_state` with the steady inflow gradient (whatever
+    ``mr_inflow_gradient`` is in ``P``), where :func:`main_rotor_dynamics` is at rest."""
+    Pg = {**P, "mr_inflow_gradient": 1.0}
+    vb, om, u = fr.components(vb, "vb"), fr.components(om, "om"), fr.components(u, "u", 4)
+    z = rotor_state(vb, om, u, Pg, rho, wind)
+    kin = main_rotor.kinematics(_local(vb, wind)["mr"], om, Pg)
+    g = _inflow_gradient(kin, z[6], Pg)[0]
+    return ca.vertcat(kin.muz - z[6], -g * kin.muy, g * kin.mux, z[1], z[2])
+
+
+def _evaluate(vb, om, u, z, P, rho, wind=None, harmonics=None):
     """Every component's loads for given state ``z``; dict of intermediate results."""
     vb, om, u = fr.components(vb, "vb"), fr.components(om, "om"), fr.components(u, "u", 4)
     loc = _local(vb, wind)
@@ -437,7 +544,8 @@ def _evaluate(vb, om, u, z, P, rho, wind=None):
     zd = dict(zip(Z_NAMES, z))
     a_mr = [zd["a0"], zd["a1"], zd["b1"]]
     a_tr = [zd["a0TR"], zd["a1TR"], zd["b1TR"]]
-    F_mr, M_mr, ld_mr, kin_mr = _main_rotor_body_loads(loc["mr"], om, u, a_mr, zd["lambda"], zd["delta"], P, rho)
+    F_mr, M_mr, ld_mr, kin_mr = _main_rotor_body_loads(loc["mr"], om, u, a_mr, zd["lambda"], zd["delta"], P, rho,
+                                                       harmonics)
     F_tr, M_tr, ld_tr, kin_tr, k_bl = _tail_rotor_body_loads(loc["tr"], om, u, a_tr, zd["lambdaTR"], zd["deltaTR"],
                                                              P, rho)
     vi = (kin_mr.muz - zd["lambda"]) * P["mr_omega"] * P["mr_radius"]
@@ -452,23 +560,25 @@ def _evaluate(vb, om, u, z, P, rho, wind=None):
                 fus=info_fus, hs=info_hs, vf=info_vf, k_bl=k_bl, wake=wake)
 
 
-def wrench(vb, om, u, z, P, rho, wind=None):
+def wrench(vb, om, u, z, P, rho, wind=None, harmonics=None):
     """Aerodynamic force ``F`` (lb) and moment ``M`` about the c.g. (ft lb), body axes, 3x1 each.
 
     Sum of main rotor, tail rotor, fuselage, stabilator and fin for the rotor state ``z`` (see
     :func:`rotor_state`). Affine in ``u`` for fixed ``z``. Gravity is not included.
     ``vb`` is the c.g. velocity relative to the ground in still air; ``wind`` (None: still
     air) gives the air velocity at each of :data:`AIR_POINTS` in body axes (ft/s), which each
-    component subtracts from its own velocity.
+    component subtracts from its own velocity. ``harmonics``: the main rotor's induced inflow
+    harmonics ``(lambda_1s, lambda_1c)`` of :func:`main_rotor_dynamics` (None: none, or the
+    steady ones of ``mr_inflow_gradient``).
     """
-    F, M, _, _ = wrench_and_power(vb, om, u, z, P, rho, wind)
+    F, M, _, _ = wrench_and_power(vb, om, u, z, P, rho, wind, harmonics)
     return F, M
 
 
-def wrench_and_power(vb, om, u, z, P, rho, wind=None):
+def wrench_and_power(vb, om, u, z, P, rho, wind=None, harmonics=None):
     """``(F, M, P_mr, P_tr)``: :func:`wrench` and the main- and tail-rotor shaft powers
     ``Q Omega`` (ft lb/s) for the rotor state ``z``."""
-    ev = _evaluate(vb, om, u, z, P, rho, wind)
+    ev = _evaluate(vb, om, u, z, P, rho, wind, harmonics)
     F = [0.0, 0.0, 0.0]
     M = [0.0, 0.0, 0.0]
     for Fp, Mp in ev["parts"].values():

@@ -186,6 +186,7 @@ class Aero(_Strict):
 
 class System(_Strict):
     cables: Literal["inelastic", "elastic"] = "inelastic"
+    rotor_model: Literal["quasi_steady", "dynamic"] = "quasi_steady"
     air_density_slug_ft3: Number = 0.0023769
     parameters: dict[str, Number] = Field(default_factory=dict)
     aero: Aero = Field(default_factory=Aero)
