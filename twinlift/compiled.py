@@ -53,7 +53,6 @@ import json
 import logging
 import os
 import platform
-import re
 import shutil
 import signal
 import subprocess
@@ -97,7 +96,7 @@ BACKGROUND_TIMEOUT_S = 900
 #: seconds (a notebook's process lives on): the run keeps both cores meanwhile
 BACKGROUND_DELAY_S = 10.0
 #: what is done to f before its C is generated, and how parts are joined (in the key)
-RECIPE = "expand-cse-parts-3-inputs-given"
+RECIPE = "expand-cse-parts-2"
 #: an MX function is expanded only if its SX form has at most this many operations
 EXPAND_LIMIT = 1_500_000
 
@@ -397,23 +396,11 @@ def _compile_objects(cc: str, flags: tuple, sources, tmp: Path, meanwhile=None) 
     return [src.with_suffix(".o") for src in made]
 
 
-#: CasADi's read of one input element, ``arg[i]? arg[i][j] : 0`` (a missing input reads as 0)
-_INPUT_READ = re.compile(rb"arg\[(\d+)\]\? arg\[\1\]\[(\d+)\] : 0")
-
-
-def _codegen(f: ca.Function, folder: Path, stem: str, inputs_given: bool = False) -> Path:
-    """The C source of f in folder. inputs_given: f is a part of a Parts function, called only
-    by its glue, which passes every input (CasADi passes no null pointer for an input that
-    has elements): each read of an input element is then the plain load ``arg[i][j]``, without
-    CasADi's test for a missing input. Same values; about 7 % less machine code, which matters
-    because the step's code does not fit a core's L2 cache (docs/performance.md)."""
+def _codegen(f: ca.Function, folder: Path, stem: str) -> Path:
     gen = ca.CodeGenerator(f"{stem}.c", {"with_header": False})
     gen.add(f)
     gen.generate(str(folder) + os.sep)
-    path = folder / f"{stem}.c"
-    if inputs_given:
-        path.write_bytes(_INPUT_READ.sub(rb"arg[\1][\2]", path.read_bytes()))
-    return path
+    return folder / f"{stem}.c"
 
 
 def _link(cc: str, objs: list[Path], out: Path, tmp: Path) -> None:
@@ -465,7 +452,7 @@ def _build(built, name: str, cc: str, flags: tuple, lib: Path, key: str, expand:
                     f = prepared(f) if expand else f
                     checkpoint()
                     part_fns.append(f)
-                    sources.append(_codegen(f, tmp, f.name(), inputs_given=True))
+                    sources.append(_codegen(f, tmp, f.name()))
                     return sources[-1]
                 return write
             objs = _compile_objects(cc, flags, [writer(p) for p in built.parts], tmp, meanwhile)
