@@ -421,6 +421,12 @@ def linearize(mission, loop: str = "bare", inputs: str = "blade", basis: str = "
         raise ConfigError(f"loop: expected one of {', '.join(LOOPS)}, got {loop!r}")
     if inputs not in INPUTS:
         raise ConfigError(f"inputs: expected one of {', '.join(INPUTS)}, got {inputs!r}")
+    cfg = (mission.mission if hasattr(mission, "stepper") else mission).config
+    if cfg.system.rotor_model != "quasi_steady":
+        raise ConfigError(f"system.rotor_model: the continuous-time linear model has the quasi-steady rotor only, "
+                          f"got {cfg.system.rotor_model!r}; linearize the closed-loop step "
+                          "(twinlift.linear.linearize_step, with the rotor states) or one helicopter "
+                          "(twinlift.linearize.linearize(rotor_model='dynamic'))")
     op = operating_point(mission) if op is None else op
     Ap, Bp, Cp, Dp, y0 = plant_jacobians(op)
     Kx, Kxi, Kd, ii, lag = _loop_gains(op, loop)
