@@ -261,7 +261,7 @@ def _main_rotor_state(vb, om, u, P, rho):
     fs = rotor.flapping_system(kin_e, u[0], u[1], u[2], rd_e)
     a_c, a_l = rotor.flapping_affine(fs)
     ct0, ct1 = _ct_affine(fs, a_c, a_l, rd_e, B)
-    if _inflow_gradient(kin, kin.muz, P) is None:
+    if _is_number(P["mr_inflow_gradient"], 0.0):  # uniform inflow
         lam = _solve_inflow_kappa(ct0, ct1, kin, P, "mr")
         a = a_c + a_l * (lam / B)
         ct = ct0 + ct1 * lam
