@@ -203,6 +203,8 @@ class OperatingPoint:
     trim: object = None
     source: str = ""
     cache: dict = field(default_factory=dict, repr=False)
+    #: the mission's system.rotor_model (the continuous model has the quasi-steady rotor only)
+    rotor_model: str = "quasi_steady"
 
 
 def operating_point(mission) -> OperatingPoint:
@@ -223,7 +225,8 @@ def operating_point(mission) -> OperatingPoint:
                           pc=mb_params.vector(Pc, c.system.cables), a=m.aero, rho=m.rho,
                           air_plant=air_p, air_controller=air_c, ctrl=ctrl,
                           cmd=signals.COMMAND.pack(yc=yc, ycd=ycd, ycdd=ycdd),
-                          design=c.mission.controller_rotor, P=P, trim=tr, source=m.source)
+                          design=c.mission.controller_rotor, P=P, trim=tr, source=m.source,
+                          rotor_model=c.system.rotor_model)
 
 
 def mixing_matrix(op: OperatingPoint) -> np.ndarray:
@@ -421,13 +424,12 @@ def linearize(mission, loop: str = "bare", inputs: str = "blade", basis: str = "
         raise ConfigError(f"loop: expected one of {', '.join(LOOPS)}, got {loop!r}")
     if inputs not in INPUTS:
         raise ConfigError(f"inputs: expected one of {', '.join(INPUTS)}, got {inputs!r}")
-    cfg = (mission.mission if hasattr(mission, "stepper") else mission).config
-    if cfg.system.rotor_model != "quasi_steady":
+    op = operating_point(mission) if op is None else op
+    if op.rotor_model != "quasi_steady":
         raise ConfigError(f"system.rotor_model: the continuous-time linear model has the quasi-steady rotor only, "
-                          f"got {cfg.system.rotor_model!r}; linearize the closed-loop step "
+                          f"got {op.rotor_model!r}; linearize the closed-loop step "
                           "(twinlift.linear.linearize_step, with the rotor states) or one helicopter "
                           "(twinlift.linearize.linearize(rotor_model='dynamic'))")
-    op = operating_point(mission) if op is None else op
     Ap, Bp, Cp, Dp, y0 = plant_jacobians(op)
     Kx, Kxi, Kd, ii, lag = _loop_gains(op, loop)
     if inputs == "stick":
