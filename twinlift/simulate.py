@@ -55,6 +55,14 @@ STEP_INPUTS = ("s", "cmd", "air", "p", "pc", "a", "ac", "rho", "c", "dt")
 PER_STEP = ("cmd", "air")
 #: inputs that are constant over a run: what depends on them alone is computed once per run
 RUN_CONSTANTS = STEP_INPUTS[3:]
+#: the length of each step input
+STEP_SIZES = {"s": NS, "cmd": NCMD, "air": signals.AIR.size, "p": NP, "pc": NP, "a": NA, "ac": NA, "rho": 1,
+              "c": NCTRL, "dt": 1}
+
+
+def _step_symbols(kind) -> dict:
+    """{name: symbol} of the step's inputs (kind ca.SX or ca.MX)."""
+    return {n: kind.sym(n, STEP_SIZES[n]) for n in STEP_INPUTS}
 
 
 def carried_state(plant: system.Plant, x, u, a, rho, air_plant=None) -> np.ndarray:
@@ -283,17 +291,9 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     """The MX step over its three parts (callables): (s, cmd, air, p, pc, a, ac, rho, c, dt)
     -> (s_next, out); with h_sizes (the hoisted parts of step_parts_hoisted), one more input
     h, the three parts' run-constant values one after the other."""
-    s = ca.MX.sym("s", NS)
-    cmd = ca.MX.sym("cmd", NCMD)
-    air = ca.MX.sym("air", signals.AIR.size)
-    p = ca.MX.sym("p", NP)
-    pc = ca.MX.sym("pc", NP)
-    a = ca.MX.sym("a", NA)
-    ac = ca.MX.sym("ac", NA)
-    rho = ca.MX.sym("rho")
-    c = ca.MX.sym("c", NCTRL)
-    dt = ca.MX.sym("dt")
-    ins, names = [s, cmd, air, p, pc, a, ac, rho, c, dt], list(STEP_INPUTS)
+    sym = _step_symbols(ca.MX)
+    s, cmd, air, p, pc, a, ac, rho, c, dt = (sym[n] for n in STEP_INPUTS)
+    ins, names = [sym[n] for n in STEP_INPUTS], list(STEP_INPUTS)
     if h_sizes is not None:
         h = ca.MX.sym("h", sum(h_sizes))
         ins.append(h)
@@ -379,15 +379,10 @@ def step_parts_hoisted(plant: system.Plant, scheme: str = "paper", flapping: str
         for b in builders:
             b()
         pars = [made[k][1] for k in range(len(builders))]
-        syms = {n: ca.SX.sym(n, *_input_shape(n)) for n in RUN_CONSTANTS}
+        syms = _step_symbols(ca.SX)
         h = ca.vertcat(*[f(*[syms[n] for n in f.name_in()]) for f in pars])
         return ca.Function(f"{name}_par", [syms[n] for n in RUN_CONSTANTS], [h], list(RUN_CONSTANTS), ["h"])
     return compiled.Parts(builders, glue), par
-
-
-def _input_shape(n: str) -> tuple:
-    return {"p": (NP, 1), "pc": (NP, 1), "a": (NA, 1), "ac": (NA, 1), "rho": (1, 1), "c": (NCTRL, 1),
-            "dt": (1, 1)}[n]
 
 
 def step_function(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",

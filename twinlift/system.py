@@ -182,27 +182,29 @@ def wrench_expr(x, u, z, a, rho, air, harmonics=None):
     return ca.vertcat(*parts), ca.vertcat(*power)
 
 
-def rotor_state_expr(x, u, a, rho, air):
-    """z (2 NZ): rotor state of both helicopters for the controls u (Eq. 39/41)."""
+def _helicopters(x, u, a, air):
+    """For each helicopter n = 0, 1: (its body-axis c.g. velocity, body rates, controls, the
+    UH-60 data of `a`, the body-axis air velocities at its five points)."""
     P_heli = aero_tables(a)[0]
-    out = []
     for n in range(2):
         R, vb, om = _body_motion(x, n)
-        out.append(uh60.rotor_state(vb, om, u[4 * n:4 * n + 4], P_heli, rho, _helicopter_air(n, air, R)))
-    return ca.vertcat(*out)
+        yield vb, om, u[4 * n:4 * n + 4], P_heli, _helicopter_air(n, air, R)
+
+
+def rotor_state_expr(x, u, a, rho, air):
+    """z (2 NZ): rotor state of both helicopters for the controls u (Eq. 39/41)."""
+    return ca.vertcat(*[uh60.rotor_state(vb, om, un, P, rho, w) for vb, om, un, P, w in _helicopters(x, u, a, air)])
 
 
 def rotor_dynamics_expr(x, u, r, a, rho, air):
     """(r' (NR), z (2 NZ), harmonics (4)) of the dynamic main rotors (uh60.main_rotor_dynamics)
     for the rotor states r (signals.ROTOR_STATES): their derivatives, the rotor state for
     wrench_expr and the inflow harmonics (lambda_1s, lambda_1c) of each helicopter."""
-    P_heli = aero_tables(a)[0]
     k = len(uh60.ROTOR_DYNAMIC_STATES)
     rd, zs, hm = [], [], []
-    for n in range(2):
-        R, vb, om = _body_motion(x, n)
+    for n, (vb, om, un, P, w) in enumerate(_helicopters(x, u, a, air)):
         rn = r[k * n:k * (n + 1)]
-        d, zn = uh60.main_rotor_dynamics(vb, om, u[4 * n:4 * n + 4], rn, P_heli, rho, _helicopter_air(n, air, R))
+        d, zn = uh60.main_rotor_dynamics(vb, om, un, rn, P, rho, w)
         rd.append(d)
         zs.append(zn)
         hm += [rn[1], rn[2]]
@@ -212,12 +214,8 @@ def rotor_dynamics_expr(x, u, r, a, rho, air):
 def rotor_rest_expr(x, u, a, rho, air):
     """r (NR): the dynamic rotors' states at rest in the flight state (x, u) (the steady
     inflow gradient's inflow and flapping, uh60.rotor_dynamic_state): the initial r of a run."""
-    P_heli = aero_tables(a)[0]
-    out = []
-    for n in range(2):
-        R, vb, om = _body_motion(x, n)
-        out.append(uh60.rotor_dynamic_state(vb, om, u[4 * n:4 * n + 4], P_heli, rho, _helicopter_air(n, air, R)))
-    return ca.vertcat(*out)
+    return ca.vertcat(*[uh60.rotor_dynamic_state(vb, om, un, P, rho, w)
+                        for vb, om, un, P, w in _helicopters(x, u, a, air)])
 
 
 class _Functions:

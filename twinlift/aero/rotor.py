@@ -332,7 +332,8 @@ def flapping_system(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = 
     p/Omega, q/Omega, theta0, A1, B1``: degree <= 2 in ``mu``) whose coefficients are
     polynomials in the rotor constants (``eps, gamma, K1, P^2, h_s, w_g, theta_t``). The
     expansion is made once (:func:`_flap_terms`), so an evaluation costs a sum of 74
-    products instead of the 24-node quadrature (about 170 operations against 1,400-1,900).
+    products instead of the 24-node quadrature (209 operations against 1,597 with numbers for
+    the constants, 562 against 1,867 with symbols).
     The coefficients depend on the rotor constants only: in a compiled step they are the same
     for every step of a run (``twinlift.simulate`` computes them once). Same values as the
     quadrature to rounding (``tests/test_aero_uh60.py``)."""

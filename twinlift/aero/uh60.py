@@ -228,12 +228,26 @@ def _inflow_gradient(kin, lam, P):
     return g, dg
 
 
-def _with_gradient(kin, g):
-    """Kinematics whose hub rates carry the inflow harmonics of :func:`_inflow_gradient`: in the
-    blade-element integrands the induced ``x (lambda_1s sin psi + lambda_1c cos psi)`` enters
-    ``u_P`` as ``-x (p/Omega sin psi + q/Omega cos psi)`` does, so ``p/Omega - lambda_1s =
-    p/Omega + g mu_y`` and ``q/Omega - lambda_1c = q/Omega - g mu_x`` (aerodynamic terms only)."""
-    return kin._replace(pb=kin.pb + g * kin.muy, qb=kin.qb - g * kin.mux)
+def _gradient_harmonics(kin, g):
+    """``(lambda_1s, lambda_1c) = g (-mu_y, mu_x)``: the harmonics of :func:`_inflow_gradient`'s ``g``."""
+    return -g * kin.muy, g * kin.mux
+
+
+def _with_harmonics(kin, l1s, l1c):
+    """Kinematics whose hub rates carry the induced inflow harmonics: in the blade-element
+    integrands ``x (lambda_1s sin psi + lambda_1c cos psi)`` (+ down) enters ``u_P`` as
+    ``-x (p/Omega sin psi + q/Omega cos psi)`` does, so the rates become ``p/Omega - lambda_1s``
+    and ``q/Omega - lambda_1c`` (aerodynamic terms only: see :func:`_gyroscopic_terms`). The
+    harmonics are per unit r/R of the real disk, so the same on the equivalent rotor of the tip
+    loss (:func:`_lift_rotor`)."""
+    return kin._replace(pb=kin.pb - l1s, qb=kin.qb - l1c)
+
+
+def _gyroscopic_terms(hs, l1s, l1c):
+    """What to add to the harmonic balance's ``f0`` of :func:`rotor.flapping_system` at the rates of
+    :func:`_with_harmonics` so that its gyroscopic terms ``2 h_s (p cos psi - q sin psi)`` keep the
+    true rates."""
+    return ca.vertcat(0.0, -2.0 * hs * l1s, 2.0 * hs * l1c)
 
 
 def _kappa_torque(P, prefix, ld, lam_i, radius):
@@ -251,8 +265,8 @@ def _main_rotor_state(vb, om, u, P, rho):
     With the gradient (:func:`_inflow_gradient`) the flapping and thrust are affine in ``g`` too
     (the hub rates enter the harmonic balance linearly), ``a = a_c + a_l lambda/B + a_g g`` and
     ``C_T = ct0 + ct1 lambda + ct_g g``, where the unit-``g`` terms come from the flapping at the
-    rates of :func:`_with_gradient` less the gyroscopic terms ``2 h_s (p cos psi - q sin psi)`` that
-    the substitution would wrongly change; Glauert's law is then solved with ``g(lambda)`` inside
+    rates of :func:`_with_harmonics` less the gyroscopic terms ``2 h_s (p cos psi - q sin psi)`` that
+    the substitution would wrongly change (:func:`_gyroscopic_terms`); Glauert's law is then solved with ``g(lambda)`` inside
     (Newton, exact derivative)."""
     kin = main_rotor.kinematics(vb, om, P)
     rd = main_rotor.data(P, rho)
@@ -266,10 +280,9 @@ def _main_rotor_state(vb, om, u, P, rho):
         a = a_c + a_l * (lam / B)
         ct = ct0 + ct1 * lam
         return a, lam, rotor.profile_drag(ct, rd), ct
-    # unit g: the harmonics (per unit r/R) are those of the real disk also on the equivalent rotor
-    fs1 = rotor.flapping_system(kin_e._replace(pb=kin_e.pb + kin.muy, qb=kin_e.qb - kin.mux), u[0], u[1], u[2], rd_e)
-    hs2 = 2.0 * rd_e.hs
-    f0_g = fs1.f0 - fs.f0 + ca.vertcat(0.0, hs2 * kin.muy, hs2 * kin.mux)
+    unit = _gradient_harmonics(kin, 1.0)  # the harmonics of g = 1
+    fs1 = rotor.flapping_system(_with_harmonics(kin_e, *unit), u[0], u[1], u[2], rd_e)
+    f0_g = fs1.f0 - fs.f0 + _gyroscopic_terms(rd_e.hs, *unit)
     a_g = ca.solve(fs.K, f0_g)
     ct_g = B**4 * rotor.thrust_coefficient_affine(fs._replace(t0=fs1.t0 - fs.t0), a_g, a_l, rd_e)[0]
 
@@ -330,11 +343,10 @@ def _main_rotor_body_loads(vb, om, u, a, lam, delta, P, rho, harmonics=None):
     (:func:`main_rotor_dynamics`), instead of the option's steady ones."""
     kin = main_rotor.kinematics(vb, om, P)
     rd = main_rotor.data(P, rho)
-    if harmonics is not None:
-        kin_l = kin._replace(pb=kin.pb - harmonics[0], qb=kin.qb - harmonics[1])
-    else:
+    if harmonics is None:
         grad = _inflow_gradient(kin, lam, P)
-        kin_l = kin if grad is None else _with_gradient(kin, grad[0])
+        harmonics = None if grad is None else _gradient_harmonics(kin, grad[0])
+    kin_l = kin if harmonics is None else _with_harmonics(kin, *harmonics)
     ld = _rotor_loads(kin_l, u[0], u[1], u[2], a, lam, delta, rd, rho, P["mr_tip_loss"], P["mr_twist_deg"])
     dq = _kappa_torque(P, "mr", ld, kin.muz - lam, rd.radius)
     if dq is not None:
@@ -448,7 +460,10 @@ def flapping_time_constant(P, rho):
     """``tau_f = 2/(D Omega)`` s, ``D = (gamma/2) ((1 - eps)^4/4 + eps (1 - eps)^3/3)``: the first-order
     tip-path-plane lag of the main rotor with its hinge offset (the aerodynamic flap damping
     about the hinge); ``16/(gamma Omega)`` for a central hinge (``eps = 0``)."""
-    rd = main_rotor.data(P, rho)
+    return _flap_lag(main_rotor.data(P, rho))
+
+
+def _flap_lag(rd):
     e = rd.eps
     d = rd.lock / 2 * ((1 - e) ** 4 / 4 + e * (1 - e) ** 3 / 3)
     return 2.0 / (d * rd.omega)
@@ -484,10 +499,9 @@ def main_rotor_dynamics(vb, om, u, r, P, rho, wind=None):
     B = P["mr_tip_loss"]
     lam = kin.muz - lam0  # total inflow ratio, + up (the quasi-steady model's lambda)
     # the harmonics enter the blade element as hub rates; the gyroscopic terms keep the true rates
-    kin_e, rd_e = _lift_rotor(kin._replace(pb=kin.pb - l1s, qb=kin.qb - l1c), rd, B, P["mr_twist_deg"])
+    kin_e, rd_e = _lift_rotor(_with_harmonics(kin, l1s, l1c), rd, B, P["mr_twist_deg"])
     fs = rotor.flapping_system(kin_e, u[0], u[1], u[2], rd_e)
-    hs2 = 2.0 * rd_e.hs
-    rhs = fs.f0 + ca.vertcat(0.0, -hs2 * l1s, hs2 * l1c) + fs.fl * (lam / B)
+    rhs = fs.f0 + _gyroscopic_terms(rd_e.hs, l1s, l1c) + fs.fl * (lam / B)
     a_qs = ca.solve(fs.K, rhs)
     a0 = (rhs[0] - fs.K[0, 1] * a1 - fs.K[0, 2] * b1) / fs.K[0, 0]
     k_e = rd_e.lift_slope * rd_e.sigma / 2
@@ -515,7 +529,7 @@ def main_rotor_dynamics(vb, om, u, r, P, rho, wind=None):
     w = ca.solve(L, nu)
     omega = rd.omega
     nu_dot = omega * ca.vertcat((f_t - v_t0 * w[0]) / PP_M11, -v_m * w[1] / PP_M22, -v_m * w[2] / PP_M22)
-    tau = flapping_time_constant(P, rho)
+    tau = _flap_lag(rd)
     r_dot = ca.vertcat(nu_dot, (a_qs[1] - a1) / tau, (a_qs[2] - b1) / tau)
     at, lam_t, delta_t, _ = _tail_rotor_state(loc["tr"], om, u, P, rho)
     i_hs = controls.stabilator_incidence(_forward_airspeed_kt(loc["fus"]), controls.collective_stick(u[0], P),
@@ -533,7 +547,7 @@ def rotor_dynamic_state(vb, om, u, P, rho, wind=None):
     z = rotor_state(vb, om, u, Pg, rho, wind)
     kin = main_rotor.kinematics(_local(vb, wind)["mr"], om, Pg)
     g = _inflow_gradient(kin, z[6], Pg)[0]
-    return ca.vertcat(kin.muz - z[6], -g * kin.muy, g * kin.mux, z[1], z[2])
+    return ca.vertcat(kin.muz - z[6], *_gradient_harmonics(kin, g), z[1], z[2])
 
 
 def _evaluate(vb, om, u, z, P, rho, wind=None, harmonics=None):
