@@ -35,6 +35,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from twinlift import config  # noqa: E402
 from twinlift import linearize as lz  # noqa: E402
 from twinlift import references  # noqa: E402
 from twinlift.aero import frames as fr  # noqa: E402
@@ -47,6 +48,9 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 FIG_DIR = DOCS / "figures" / "uh60"
 MISSION = ROOT / "examples" / "paper_mission.yaml"
+#: the UH-60 options that meet issue 17's Table 4 targets (docs/uh60.md 11.9), from their example
+TABLE4_SET = {k: float(v) for k, v in
+              config.load(ROOT / "examples" / "paper_mission_table4_model.yaml").system.aero.uh60.items()}
 
 # TM-85890 Table 4: kt -> (delta_e + aft, delta_a, delta_c, delta_p) in, theta, phi deg
 TABLE4 = {int(v): tuple(row.values()) for v, row in references.table4().items()}
@@ -77,15 +81,22 @@ OPTIONS = (
     ("all losses: MR B 0.973, kappa 1.15; TR B 0.92, kappa 1.15",
      {"mr_tip_loss": 0.973, "mr_kappa": 1.15, "tr_tip_loss": 0.92, "tr_kappa": 1.15}),
     ("MR steady inflow gradient (Pitt-Peters first harmonic, mr_inflow_gradient = 1)", {"mr_inflow_gradient": 1.0}),
+    ("GenHel stabilator tables (hs_surface_tables = 1)", {"hs_surface_tables": 1.0}),
+    ("stabilator downwash 2 v_i (hs_k_mr = 2.0)", {"hs_k_mr": 2.0}),
+    ("gradient and GenHel stabilator tables", {"mr_inflow_gradient": 1.0, "hs_surface_tables": 1.0}),
+    ("gradient and hs_k_mr = 2.0", {"mr_inflow_gradient": 1.0, "hs_k_mr": 2.0}),
+    ("Table 4 set: gradient, GenHel stabilator tables, hs_k_mr = 2.0 (examples/paper_mission_table4_model.yaml)",
+     TABLE4_SET),
 )
-QUICK_OPTIONS = (0, 2, 5, 9, 11)
-FIG_OPTIONS = (0, 4, 5, 10, 11)  # curves in table4_options.png
+QUICK_OPTIONS = (0, 2, 5, 9, 11, 16)
+FIG_OPTIONS = (0, 4, 5, 11, 16)  # curves in table4_options.png
 FINE_KT = (1, 10, 20, 30, 40, 50, 60, 70, 80, 100, 120, 140)
 EIG_KT = (1, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60)
 QUICK_EIG_KT = (20, 25, 30, 40)
 EIG_VARIANTS = (("current model", {}), ("GenHel wake skew (tail_wake_model = 1)", {"tail_wake_model": 1.0}),
                 ("no main-rotor downwash on the stabilator (hs_k_mr = 0)", {"hs_k_mr": 0.0}),
-                ("no downwash on stabilator and fin (hs_k_mr = vf_k_mr = 0)", {"hs_k_mr": 0.0, "vf_k_mr": 0.0}))
+                ("no downwash on stabilator and fin (hs_k_mr = vf_k_mr = 0)", {"hs_k_mr": 0.0, "vf_k_mr": 0.0}),
+                ("Table 4 set (11.9)", TABLE4_SET))
 # tail-rotor band: coning x fin interaction x TR tip loss x TR kappa
 TR_CONING = (("P", {}), ("C", {"tr_coning_option": 1.0}), ("G", {"tr_coning_deg_per_lb": 0.001455}))
 TR_FIN = (("no fin effect", {}), ("fin wash k_TR = 1", {"vf_k_tr": 1.0}), ("fin blockage 0.9", {"tr_blockage": 0.9}))
@@ -451,7 +462,7 @@ def main(argv=None):
     md.append(twin_markdown(rows))
 
     # figures: trim curves and hover power
-    fig_opts = [OPTIONS[i] for i in (FIG_OPTIONS if not args.quick else (0, 5, 11))]
+    fig_opts = [OPTIONS[i] for i in (FIG_OPTIONS if not args.quick else (0, 5, 16))]
     speeds = tuple(TABLE4) if args.quick else FINE_KT
     curves = [(label, table4_trims(ov, speeds)) for label, ov in fig_opts]
     plot_table4(curves, out / "table4_options.png")

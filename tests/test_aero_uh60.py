@@ -427,6 +427,59 @@ def test_surface_coefficients_appendix_e():
             -float(empennage.surface_coefficients(al, 0.0, A, 0.0, clmax, P)[0]))
 
 
+
+#: GenHel's UH-60 stabilator tables as printed in J-GenHel H60_constants.jl (ALTAIL, CLTAIL[1,:],
+#: CDTAIL[1,:]), typed here from that file to check the transcription in uh60.yaml
+_GH_ALPHA = [-90, -80, -70, -60, -50, -40, -30, -25, -20, -15, -10, -5, 0, 5, 10, 15, 20, 25, 30, 40, 50, 60, 70, 80, 90]
+_GH_CL = [0, -0.294, -0.558, -0.745, -0.847, -0.847, -0.970, -1.030, -1.030, -0.930, -0.710, -0.356, 0,
+          0.356, 0.71, 0.93, 1.03, 1.03, 0.97, 0.847, 0.847, 0.745, 0.558, 0.294, 0]
+_GH_CD = [1.2, 1.161, 1.05, 0.888, 0.702, 0.531, 0.43, 0.37, 0.36, 0.19, 0.04, 0.022, 0.01, 0.022, 0.04, 0.19,
+          0.36, 0.37, 0.43, 0.531, 0.702, 0.888, 1.05, 1.161, 1.2]
+
+
+def test_stabilator_tables_are_genhels_interpolated_linearly():
+    """hs_surface_tables = 1: the stabilator's coefficients are GenHel's tables, linear between the
+    nodes and held beyond +-90 deg (GenHel's table_lookup). Reference: numpy.interp, which holds the
+    end values too, on the tables typed from H60_constants.jl."""
+    assert list(empennage.TABLE_ALPHA_DEG) == _GH_ALPHA
+    rng = np.random.default_rng(3)
+    for a in [*_GH_ALPHA, *rng.uniform(-90, 90, 40), -135.0, 170.0, -179.0]:
+        cl, cd = empennage.table_coefficients(a * DEG, P, "hs")
+        assert float(cl) == pytest.approx(np.interp(a, _GH_ALPHA, _GH_CL), abs=1e-12), a
+        assert float(cd) == pytest.approx(np.interp(a, _GH_ALPHA, _GH_CD), abs=1e-12), a
+
+
+def test_stabilator_loads_with_genhels_tables():
+    """The stabilator's force with hs_surface_tables = 1 against a numpy evaluation of the same
+    resolution (lift normal to the local wind, drag along it, eta q S) with the coefficients
+    from numpy.interp of GenHel's tables, in and out of the rotor wake; the fin is unchanged."""
+    Pt = uh60.load_params({"hs_surface_tables": 1.0})
+    r = np.array(fr.arm(P, "hs"), float)
+    rng = np.random.default_rng(8)
+    for k in range(8):
+        vb = rng.normal([60.0, 0.0, 5.0], [40.0, 10.0, 15.0])
+        om = rng.normal(0, 0.1, 3)
+        i_hs, vi, mux = rng.uniform(-8, 39) * DEG, rng.uniform(5, 35), (0.0, 0.08)[k % 2]
+        F, M, info = empennage.stabilator_loads(vb, om, vi, i_hs, mux, -0.04, Pt, RHO)
+        wf = float(empennage.wake_factor(*empennage._hub_offsets(P, "hs"), mux, -0.04, P))
+        u, v, w = vb + np.cross(om, r) - [0.0, 0.0, P["hs_k_mr"] * wf * vi]
+        aw = math.atan2(w, u)
+        al = math.atan2(math.sin(aw + i_hs), math.cos(aw + i_hs))
+        be = math.atan2(v, math.sqrt(u * u + w * w + P["eps_speed"] ** 2))  # the regularized sideslip
+        cl, cd = np.interp(al / DEG, _GH_ALPHA, _GH_CL), np.interp(al / DEG, _GH_ALPHA, _GH_CD)
+        f = 0.5 * RHO * (u * u + v * v + w * w) * P["hs_area"] * P["hs_eta"]
+        ref = [f * (-cd * math.cos(be) * math.cos(aw) + cl * math.sin(aw)), -f * cd * math.sin(be),
+               f * (-cl * math.cos(aw) - cd * math.cos(be) * math.sin(aw))]
+        np.testing.assert_allclose(np.array([float(x) for x in F]), ref, rtol=1e-10, atol=1e-9)
+        np.testing.assert_allclose(np.array([float(x) for x in M]), np.cross(r, ref), rtol=0, atol=1e-9 * np.abs(r).max() * np.abs(ref).max())
+        Ff, _, _ = empennage.fin_loads(vb, om, vi, 0.0, mux, -0.04, Pt, RHO)
+        Ff0, _, _ = empennage.fin_loads(vb, om, vi, 0.0, mux, -0.04, P, RHO)
+        assert [float(x) for x in Ff] == [float(x) for x in Ff0]
+    # it is another model, not a relabelling: at 20 deg of angle of attack App. E is past its stall
+    cl_e, _ = empennage.surface_coefficients(-20 * DEG, 0.0, P["hs_aspect"], 0.0, P["hs_cl_max"], P)
+    cl_t, _ = empennage.table_coefficients(-20 * DEG, Pt, "hs")
+    assert float(cl_t) == -1.03 and -0.9 < float(cl_e) < -0.7
+
 def test_fin_restores_sideslip_and_tail_rotor_wash_pushes_fin_right():
     """Sideslip to the right (v > 0) gives a fin force to the left; in hover the tail-rotor wake
     (blowing left through the fin) gives a fin force to the left too."""
@@ -533,7 +586,7 @@ def test_issue17_options_off_by_default_and_bit_for_bit():
     (the twin-lift system's compiled functions take them as symbols)."""
     for key, value in {"mr_tip_loss": 1.0, "mr_kappa": 1.0, "tr_tip_loss": 1.0, "tr_kappa": 1.0,
                        "tr_coning_deg_per_lb": 0.0, "tr_blockage": 1.0, "tail_wake_model": 0.0,
-                       "mr_inflow_gradient": 0.0}.items():
+                       "mr_inflow_gradient": 0.0, "hs_surface_tables": 0.0}.items():
         assert P[key] == value, key
     for vb, om, u, wind in _cases(12, 21):
         z_ref, w_ref = _former_model(vb, om, u, P, RHO, wind)

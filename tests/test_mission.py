@@ -282,6 +282,24 @@ def test_other_examples_fly(example):
         assert c["lateral_deviation_vanishes"]["value"] < 1.0
 
 
+
+@pytest.mark.slow
+def test_the_table4_model_flies_the_papers_mission_as_the_default_does(paper_run):
+    """examples/paper_mission_table4_model.yaml (the UH-60 options that meet TM-85890 Table 4,
+    docs/uh60.md 11.9): the paper's mission holds the same claims as with the default model,
+    with the figures the docs quote (overshoot 13.4 ft, lateral deviation 3.64 ft, smallest
+    control margin 0.495 deg, peak tension difference 880 lb), and it is another plant: the
+    helicopters' pitch attitudes differ during the 26-kt move."""
+    run = Mission.from_yaml(EX / "paper_mission_table4_model.yaml").run()
+    c, c0 = run.summary["paper_claims"], paper_run.summary["paper_claims"]
+    assert run.complete
+    assert {k: v["status"] for k, v in c.items()} == {k: v["status"] for k, v in c0.items()}
+    for key, value in (("tracking_overshoot", 13.4), ("lateral_deviation", 3.64),
+                       ("controls_within_limits", 0.495), ("tension_difference_bound", 880.0)):
+        assert c[key]["value"] == pytest.approx(value, rel=0.02), key
+    d, d0 = run.series, paper_run.series
+    assert (d["theta1"] - d0["theta1"]).abs().max() > 0.1  # measured 0.27 deg (roll 0.50)
+
 @pytest.mark.slow
 def test_elastic_cables_example_flies():
     run = Mission.from_yaml(EX / "elastic_cables.yaml").run()

@@ -52,7 +52,7 @@ def test_steady_inflow_gradient_brings_lateral_stick_and_roll_to_table4():
     TM-85890 Table 4) with the model option mr_inflow_gradient = 1 (the steady Pitt-Peters
     first harmonic); without it the errors are 1.18 in and 0.82 deg (docs/uh60.md 11.1).
     Measured with it: 0.32, 0.01, 0.15 in and 0.28, 0.09 deg. The hover stays within the
-    hover tolerances. Pitch is not improved (0.67 deg low at 20 kt: issue 17 stays open)."""
+    hover tolerances. Pitch is not improved by it (0.67 deg low at 20 kt): the next test."""
     Pg = uh60.load_params({"mr_inflow_gradient": 1.0})
     for v in (1, 20, 40, 60):
         r, r0 = trim_single(v, Pg), trim_single(v, P)
@@ -66,6 +66,34 @@ def test_steady_inflow_gradient_brings_lateral_stick_and_roll_to_table4():
         assert abs(r.phi_deg - ph) < 0.5, v
         assert abs(r.delta_c_in - r0.delta_c_in) < 0.1 and abs(r.theta_deg - r0.theta_deg) < 0.2, v
 
+
+
+def test_the_table4_option_set_meets_issue17s_targets():
+    """The UH-60 options of examples/paper_mission_table4_model.yaml (the steady inflow gradient,
+    GenHel's stabilator tables, downwash 2 v_i at the stabilator; docs/uh60.md 11.9) bring
+    lateral stick within 0.5 in and roll and pitch within 0.5 deg of TM-85890 Table 4 at 20, 40
+    and 60 kt, with the hover within its tolerances. Measured: lateral stick +0.31 / +0.00 /
+    -0.16 in, roll -0.28 / -0.08 / 0 deg, pitch -0.42 / -0.23 / -0.18 deg. Each part is needed
+    for the pitch at 20 kt: without the tables -0.53, with TM-85890's 1.8 -0.55, the defaults
+    -0.67 deg; the gradient alone leaves the lateral stick 1.18 in off."""
+    from pathlib import Path
+
+    from twinlift import config
+    example = Path(__file__).resolve().parents[1] / "examples" / "paper_mission_table4_model.yaml"
+    options = dict(config.load(example).system.aero.uh60)
+    assert set(options) == {"mr_inflow_gradient", "hs_surface_tables", "hs_k_mr"}
+    Pt = uh60.load_params(options)
+    for v in (1, 20, 40, 60):
+        r = trim_single(v, Pt)
+        de, da, dc, dp, th, ph = TABLE4[v]
+        assert r.residual_max < 1e-8
+        assert abs(r.theta_deg - th) < 0.5 and abs(r.phi_deg - ph) < 0.5, v
+        assert abs(r.delta_a_in - da) < 0.5, v
+        if v == 1:
+            assert abs(r.delta_c_in - dc) < 0.5 and abs(r.delta_e_in - de) < 1.0 and abs(r.delta_p_in - dp) < 1.0
+    for part in ("hs_surface_tables", "hs_k_mr"):
+        without = {**options, part: float(P[part])}
+        assert trim_single(20, uh60.load_params(without)).theta_deg - TABLE4[20][4] < -0.5, part
 
 def test_sweep_collective_and_longitudinal_stick_follow_table4(sweep):
     for v, r in sweep.items():

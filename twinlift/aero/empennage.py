@@ -24,6 +24,9 @@ Lift slope ``2 pi/(1 + 2/A) cos^2(beta + sweep)``. Forces with ``f = 1/2 rho |V_
 with ``alpha_r = alpha - emp_resolution * incidence``: ``emp_resolution = 1`` resolves lift normal
 to the local wind (physical; [REF] 5.4 recommendation), 0 resolves with the incidence-including
 angle as both transcriptions do. Moments ``r_S x F``.
+
+Option ``hs_surface_tables = 1`` (issue 17, ``docs/uh60.md`` 11.9) gives the stabilator GenHel's
+lift and drag tables instead (:func:`table_coefficients`); the fin keeps Appendix E.
 """
 
 from __future__ import annotations
@@ -89,10 +92,57 @@ def surface_coefficients(alpha, beta, aspect, sweep, cl_max, P):
     return cl, cd
 
 
-def _surface(u, n, s, incidence, aspect, sweep, cl_max, area, eta, P, rho):
+#: angle-of-attack grid (deg) of GenHel's surface tables ([JGH] H60_constants.jl ALTAIL)
+TABLE_ALPHA_DEG = tuple(range(-90, -39, 10)) + tuple(range(-30, 31, 5)) + tuple(range(40, 91, 10))
+
+
+def table_key(prefix, coefficient, alpha_deg):
+    """The uh60.yaml name of a table entry: ``hs_tab_cl_m05`` is the stabilator's C_L at -5 deg."""
+    sign = "m" if alpha_deg < 0 else "p" if alpha_deg > 0 else ""
+    return f"{prefix}_tab_{coefficient}_{sign}{abs(alpha_deg):02d}"
+
+
+def table1(x, grid, values):
+    """Piecewise-linear ``y(x)`` through ``values`` at the ascending (possibly uneven) ``grid``, held
+    at the end values beyond it, as GenHel's ``table_lookup`` ([JGH] table_lookup.jl)."""
+    xc = fr.clip(x, float(grid[0]), float(grid[-1]))
+    y = 0.0
+    for k, (g, v) in enumerate(zip(grid, values)):
+        up = (xc - grid[k - 1]) / (g - grid[k - 1]) if k > 0 else 1.0
+        down = (grid[k + 1] - xc) / (grid[k + 1] - g) if k + 1 < len(grid) else 1.0
+        y = y + ca.fmax(ca.fmin(up, down), 0.0) * v
+    return y
+
+
+def table_coefficients(alpha, P, prefix="hs"):
+    """GenHel's ``(C_L, C_D)`` of a surface at the angle of attack ``alpha`` (rad, incidence
+    included), from the tables ``<prefix>_tab_cl_*``, ``<prefix>_tab_cd_*`` of uh60.yaml over
+    :data:`TABLE_ALPHA_DEG` ([JGH] GenHel.jl: ``CLt = table_lookup(ALTAIL, CLTAIL, alphat)``, the
+    same for ``C_D``; drag includes the induced part; beyond +-90 deg the end values hold)."""
+    a = alpha / fr.DEG
+    return tuple(table1(a, TABLE_ALPHA_DEG, [P[table_key(prefix, c, g)] for g in TABLE_ALPHA_DEG])
+                 for c in ("cl", "cd"))
+
+
+def _coefficients(alpha, beta, aspect, sweep, cl_max, P, tables):
+    """Appendix E's coefficients, or the ``tables`` prefix's GenHel tables where its option
+    ``<tables>_surface_tables`` is 1 (symbolic: selected with ``if_else``)."""
+    m = P[f"{tables}_surface_tables"] if tables else 0.0
+    numeric = isinstance(m, (int, float))
+    if numeric and float(m) == 0.0:
+        return surface_coefficients(alpha, beta, aspect, sweep, cl_max, P)
+    cl_t, cd_t = table_coefficients(alpha, P, tables)
+    if numeric:
+        return cl_t, cd_t
+    cl, cd = surface_coefficients(alpha, beta, aspect, sweep, cl_max, P)
+    return ca.if_else(m, cl_t, cl), ca.if_else(m, cd_t, cd)
+
+
+def _surface(u, n, s, incidence, aspect, sweep, cl_max, area, eta, P, rho, tables=None):
     """Chordwise, normal and spanwise force (lb) of a surface from its local velocity components.
 
-    ``u`` chordwise (body x), ``n`` normal (angle of attack), ``s`` spanwise (ft/s). Returns
+    ``u`` chordwise (body x), ``n`` normal (angle of attack), ``s`` spanwise (ft/s); ``tables``:
+    the prefix of the surface's GenHel tables (:func:`_coefficients`), None for Appendix E. Returns
     ``(X, N, S, alpha, beta)``. The angle of attack is undefined when the flow is purely spanwise
     or zero; below ``eps_speed`` of in-plane speed it is evaluated at safe arguments (any value
     serves: the lift slope is then ``cos^2(beta) ~ 0`` or the force is ~0), and
@@ -105,7 +155,7 @@ def _surface(u, n, s, incidence, aspect, sweep, cl_max, area, eta, P, rho):
     raw = alpha_w + incidence
     alpha = ca.atan2(ca.sin(raw), ca.cos(raw))
     beta = ca.atan2(s, ca.sqrt(u * u + n * n + eps * eps))
-    cl, cd = surface_coefficients(alpha, beta, aspect, sweep, cl_max, P)
+    cl, cd = _coefficients(alpha, beta, aspect, sweep, cl_max, P, tables)
     alpha_r = alpha - P["emp_resolution"] * incidence
     f = 0.5 * rho * v2 * area * eta
     X = f * (-cd * ca.cos(beta) * ca.cos(alpha_r) + cl * ca.sin(alpha_r))
@@ -129,7 +179,7 @@ def stabilator_loads(vb, om, vi, i_hs, mux, lam, P, rho):
     wf = wake_factor(*_hub_offsets(P, "hs"), mux, lam, P)
     u, v, w = fr.sub(fr.point_velocity(vb, om, r), [0.0, 0.0, P["hs_k_mr"] * wf * vi])
     X, N, S, alpha, beta = _surface(u, w, v, i_hs, P["hs_aspect"], P["hs_sweep_deg"] * fr.DEG, P["hs_cl_max"],
-                                    P["hs_area"], P["hs_eta"], P, rho)
+                                    P["hs_area"], P["hs_eta"], P, rho, tables="hs")
     F = [X, S, N]
     return F, fr.cross(r, F), {"alpha": alpha, "beta": beta, "wake": wf}
 

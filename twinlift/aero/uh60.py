@@ -21,9 +21,10 @@ values of ``P``) and return CasADi expressions.
 Options of issue 17 (``docs/uh60.md`` section 11; all off by default, and then the model is the
 one above to the last bit, also with symbolic parameters): tip loss and induced-power factor
 on both rotors (``mr_tip_loss``, ``tr_tip_loss``, ``mr_kappa``, ``tr_kappa``, ``kappa_in_inflow``),
-GenHel's wake-skew interference factors at the stabilator and fin (``tail_wake_model``), and the
+GenHel's wake-skew interference factors at the stabilator and fin (``tail_wake_model``), GenHel's
+stabilator lift and drag tables (``hs_surface_tables``, :func:`empennage.table_coefficients`), the
 tail rotor's thrust-proportional coning and fin blockage (``tr_coning_deg_per_lb``,
-``tr_blockage``, ``tr_blockage_kt``). They are assembled here from the component modules'
+``tr_blockage``, ``tr_blockage_kt``), and the steady inflow gradient (``mr_inflow_gradient``). They are assembled here from the component modules'
 public functions (:func:`_lift_rotor` explains how the tip loss reuses :mod:`.rotor`).
 """
 
@@ -47,7 +48,7 @@ RESOURCE = "twinlift.aero:data/uh60.yaml"
 #: values of these are part of its structure (twinlift.system.Plant.options), folded into its
 #: compiled code like the cable model; changing one compiles once (docs/performance.md)
 MODEL_OPTIONS = ("tail_wake_model", "wake_far_field", "tr_coning_option", "kappa_in_inflow", "emp_resolution",
-                 "mr_inflow_gradient")
+                 "mr_inflow_gradient", "hs_surface_tables")
 
 Z_NAMES = [
     "a0",        # main-rotor coning, rad

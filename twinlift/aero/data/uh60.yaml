@@ -229,6 +229,59 @@ emp_cd_hi1:     {value: 0.9415, unit: 1/rad, source: "TM-84281 App. E via [DDRL-
 emp_cd_hi2:     {value: 0.977525, unit: "-", source: "TM-84281 App. E via [DDRL-H]: above the break, sin^2(alpha)"}
 emp_oswald:     {value: 0.8, unit: "-", source: "TM-84281 App. E via [DDRL-H]: induced drag C_L^2/(0.8 pi A)"}
 
+# GenHel's stabilator tables (hs_surface_tables = 1)
+hs_surface_tables: {value: 0.0, unit: "-", source: "option (issue 17; docs/uh60.md 11.9): the stabilator's lift and drag coefficients. 0 = TM-84281 Appendix E through 360 deg (emp_* above; its C_D jumps at 0.35 rad, [REF] 5.3 caution); 1 = GenHel's UH-60 stabilator tables hs_tab_cl_*, hs_tab_cd_* against the angle of attack (deg, incidence included), piecewise linear, held at the +-90 deg values beyond ([JGH] H60_constants.jl CLTAIL[1,:], CDTAIL[1,:], ALTAIL; GenHel.jl table_lookup; [REF] 5.7), no spanwise-flow correction; the fin keeps Appendix E"}
+hs_tab_cl_m90:    {value: 0.0, unit: "-", source: "GenHel stabilator C_L at alpha = -90 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m80:    {value: -0.294, unit: "-", source: "GenHel stabilator C_L at alpha = -80 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m70:    {value: -0.558, unit: "-", source: "GenHel stabilator C_L at alpha = -70 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m60:    {value: -0.745, unit: "-", source: "GenHel stabilator C_L at alpha = -60 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m50:    {value: -0.847, unit: "-", source: "GenHel stabilator C_L at alpha = -50 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m40:    {value: -0.847, unit: "-", source: "GenHel stabilator C_L at alpha = -40 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m30:    {value: -0.97, unit: "-", source: "GenHel stabilator C_L at alpha = -30 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m25:    {value: -1.03, unit: "-", source: "GenHel stabilator C_L at alpha = -25 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m20:    {value: -1.03, unit: "-", source: "GenHel stabilator C_L at alpha = -20 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m15:    {value: -0.93, unit: "-", source: "GenHel stabilator C_L at alpha = -15 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m10:    {value: -0.71, unit: "-", source: "GenHel stabilator C_L at alpha = -10 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_m05:    {value: -0.356, unit: "-", source: "GenHel stabilator C_L at alpha = -5 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_00:     {value: 0.0, unit: "-", source: "GenHel stabilator C_L at alpha = 0 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p05:    {value: 0.356, unit: "-", source: "GenHel stabilator C_L at alpha = 5 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p10:    {value: 0.71, unit: "-", source: "GenHel stabilator C_L at alpha = 10 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p15:    {value: 0.93, unit: "-", source: "GenHel stabilator C_L at alpha = 15 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p20:    {value: 1.03, unit: "-", source: "GenHel stabilator C_L at alpha = 20 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p25:    {value: 1.03, unit: "-", source: "GenHel stabilator C_L at alpha = 25 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p30:    {value: 0.97, unit: "-", source: "GenHel stabilator C_L at alpha = 30 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p40:    {value: 0.847, unit: "-", source: "GenHel stabilator C_L at alpha = 40 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p50:    {value: 0.847, unit: "-", source: "GenHel stabilator C_L at alpha = 50 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p60:    {value: 0.745, unit: "-", source: "GenHel stabilator C_L at alpha = 60 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p70:    {value: 0.558, unit: "-", source: "GenHel stabilator C_L at alpha = 70 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p80:    {value: 0.294, unit: "-", source: "GenHel stabilator C_L at alpha = 80 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cl_p90:    {value: 0.0, unit: "-", source: "GenHel stabilator C_L at alpha = 90 deg, [JGH] H60_constants.jl CLTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m90:    {value: 1.2, unit: "-", source: "GenHel stabilator C_D at alpha = -90 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m80:    {value: 1.161, unit: "-", source: "GenHel stabilator C_D at alpha = -80 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m70:    {value: 1.05, unit: "-", source: "GenHel stabilator C_D at alpha = -70 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m60:    {value: 0.888, unit: "-", source: "GenHel stabilator C_D at alpha = -60 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m50:    {value: 0.702, unit: "-", source: "GenHel stabilator C_D at alpha = -50 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m40:    {value: 0.531, unit: "-", source: "GenHel stabilator C_D at alpha = -40 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m30:    {value: 0.43, unit: "-", source: "GenHel stabilator C_D at alpha = -30 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m25:    {value: 0.37, unit: "-", source: "GenHel stabilator C_D at alpha = -25 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m20:    {value: 0.36, unit: "-", source: "GenHel stabilator C_D at alpha = -20 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m15:    {value: 0.19, unit: "-", source: "GenHel stabilator C_D at alpha = -15 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m10:    {value: 0.04, unit: "-", source: "GenHel stabilator C_D at alpha = -10 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_m05:    {value: 0.022, unit: "-", source: "GenHel stabilator C_D at alpha = -5 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_00:     {value: 0.01, unit: "-", source: "GenHel stabilator C_D at alpha = 0 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p05:    {value: 0.022, unit: "-", source: "GenHel stabilator C_D at alpha = 5 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p10:    {value: 0.04, unit: "-", source: "GenHel stabilator C_D at alpha = 10 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p15:    {value: 0.19, unit: "-", source: "GenHel stabilator C_D at alpha = 15 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p20:    {value: 0.36, unit: "-", source: "GenHel stabilator C_D at alpha = 20 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p25:    {value: 0.37, unit: "-", source: "GenHel stabilator C_D at alpha = 25 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p30:    {value: 0.43, unit: "-", source: "GenHel stabilator C_D at alpha = 30 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p40:    {value: 0.531, unit: "-", source: "GenHel stabilator C_D at alpha = 40 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p50:    {value: 0.702, unit: "-", source: "GenHel stabilator C_D at alpha = 50 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p60:    {value: 0.888, unit: "-", source: "GenHel stabilator C_D at alpha = 60 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p70:    {value: 1.05, unit: "-", source: "GenHel stabilator C_D at alpha = 70 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p80:    {value: 1.161, unit: "-", source: "GenHel stabilator C_D at alpha = 80 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+hs_tab_cd_p90:    {value: 1.2, unit: "-", source: "GenHel stabilator C_D at alpha = 90 deg, [JGH] H60_constants.jl CDTAIL[1,:] (re-read; = [REF] 5.7)"}
+
 # ---------------------------------------------------------------- stabilator schedule, TM-85890 Fig. 10 ([REF] 5.5; [DDRL-H]; [JGH] stabSched.jl)
 hs_sched_bias_deg: {value: 42.0, unit: deg, source: "TM-85890 Fig. 10 via [DDRL-H] and [JGH] stabSched.jl"}
 hs_sched_q:     {value: 0.16, unit: deg/(deg/s), source: "TM-85890 Fig. 10 via [DDRL-H], [JGH]: pitch-rate gain"}
