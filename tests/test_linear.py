@@ -387,6 +387,74 @@ def test_cli_table_and_figure(capsys, tmp_path):
 
 # ------------------------------------------------------------------------------ slow
 
+
+# ---------------------------------------------------------------- the dynamic rotor (docs/uh60.md 11.7)
+
+@pytest.fixture(scope="module")
+def dynamic():
+    from twinlift import Mission, linear
+    m = Mission.from_yaml(EX / "paper_mission.yaml", ["system.rotor_model=dynamic"])
+    op = linear.operating_point(m)
+    return m, op, {loop: linear.linearize(m, loop, op=op) for loop in ("bare", "outer")}
+
+
+def test_the_dynamic_rotor_linear_model_has_the_rotor_roots_of_the_formulas(dynamic):
+    """system.rotor_model: dynamic adds each main rotor's five states to the continuous model,
+    at rest at the trim (the plant's derivatives vanish there). At hover the rotor block of A
+    (body motion frozen) has the formulas' roots with each helicopter's trim inflow lambda_0
+    (docs/uh60.md 11.7): the tip-path plane -1/tau_f twice, tau_f = 2/(D Omega); the cyclic
+    inflow -Omega lambda_0/M22 twice; the uniform inflow -Omega (4 lambda_0 + a sigma/4)/M11
+    (dC_T/dlambda = -a sigma/4 of the blade element) within 1 %."""
+    from twinlift import linear, signals, system
+    from twinlift.aero import uh60
+    m, op, lins = dynamic
+    nx, nr = signals.NX, signals.NR
+    assert lins["bare"].state_names[-nr:] == signals.ROTOR_STATES and lins["bare"].n_states == 40 + nr
+    assert lins["bare"].state_units[-nr:] == ("-", "-", "-", "rad", "rad") * 2
+    plant = linear.plant_function(op)
+    xd = np.array(plant(np.r_[op.x0, op.r0], op.u0)[0]).ravel()
+    assert np.abs(xd[nx - 24:]).max() < 1e-8  # velocities' and rotor states' derivatives
+    A = lins["bare"].A_full[nx:nx + nr, nx:nx + nr]
+    P = system.aero_tables(op.a)[0]
+    omega, tau = P["mr_omega"], float(uh60.flapping_time_constant(P, op.rho))
+    rd = uh60.main_rotor.data(P, op.rho)
+    a_sigma = rd.lift_slope * rd.sigma
+    for h in (0, 1):
+        k = slice(5 * h, 5 * h + 5)
+        lam0 = op.r0[5 * h]
+        roots = np.sort_complex(np.linalg.eigvals(A[k, k]))
+        lag = np.r_[-1 / tau, -1 / tau, -omega * lam0 / uh60.PP_M22, -omega * lam0 / uh60.PP_M22]
+        uniform = -omega * (4 * lam0 + a_sigma / 4) / uh60.PP_M11
+        assert 0.06 < lam0 < 0.08  # the loaded hover's inflow (12,300 lb of cable force each)
+        np.testing.assert_allclose(np.sort_complex(roots[roots.real > -19.0]), np.sort_complex(lag), rtol=1e-9)
+        assert roots.real.min() == pytest.approx(uniform, rel=0.01)
+
+
+def test_the_dynamic_rotor_continuous_loop_has_the_steps_unstable_pitch_pair(dynamic):
+    """Second formulation of the finding of docs/uh60.md 11.7: the continuous closed loop
+    with the dynamic rotor has the unstable pairs the compiled step's linearization has
+    (+0.54 and +0.51 /s at 2.85 rad/s; tests/test_mission.py): here +0.52 and +0.50 /s at
+    2.88 rad/s, named as the helicopters' pitch with the rotor flapping; the quasi-steady
+    plant's continuous loop has none (test_hover_mode_names)."""
+    from twinlift import modes
+    _, _, lins = dynamic
+    ml = modes.modes(lins["outer"])
+    bad = [md for md in ml if md.eig.real > 0.05]
+    assert len(bad) == 2
+    for md in bad:
+        assert 0.4 < md.eig.real < 0.65 and 2.6 < md.eig.imag < 3.1, md.eig
+        assert md.name.startswith("helicopter pitch") and "with rotor flapping" in md.name
+    assert {md.name.split()[2] for md in bad} == {"(in", "(opposed)"}
+    fast = [md for md in ml if md.eig.real < -10]
+    assert all(md.name.startswith("rotor") for md in fast) and sum(md.multiplicity for md in fast) >= 6
+
+
+def test_the_nonlinear_loop_check_refuses_the_dynamic_rotor(dynamic):
+    from twinlift import linear
+    from twinlift.errors import ConfigError
+    with pytest.raises(ConfigError, match="quasi-steady rotor only"):
+        linear.NonlinearLoop(dynamic[1], "bare")
+
 @pytest.mark.slow
 def test_elastic_cables_keep_all_48_states():
     from twinlift import Mission, linear, modes

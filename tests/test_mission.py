@@ -400,11 +400,3 @@ def test_the_paper_controller_is_unstable_against_the_dynamic_rotor_at_hover():
     assert worst["quasi_steady"].real < 1e-4
     assert 0.3 < worst["dynamic"].real < 0.8 and 2.4 < abs(worst["dynamic"].imag) < 3.3
 
-
-def test_the_continuous_linear_model_refuses_the_dynamic_rotor():
-    """twinlift.linear.linearize builds the quasi-steady plant: for a mission with the dynamic
-    rotor it says so (one ConfigError) instead of silently linearizing another plant."""
-    from twinlift import linear
-    m = Mission.from_yaml(EX / "paper_mission.yaml", ["system.rotor_model=dynamic"])
-    with pytest.raises(ConfigError, match="system.rotor_model: the continuous-time linear model has the quasi-steady"):
-        linear.linearize(m)

@@ -11,7 +11,11 @@
 **Model.** The continuous-time plant is the project's physical model (twinlift.system
 ``xdot``: Eqs. 37-38 with the quasi-steady rotor state of Eq. 39 following the controls,
 the cables inelastic or elastic, the mean air the trim was computed in). Its Jacobians are
-CasADi's (exact), taken at the trim ``(x0, u0)`` of :meth:`twinlift.Mission.trim`.
+CasADi's (exact), taken at the trim ``(x0, u0)`` of :meth:`twinlift.Mission.trim`. With
+``system.rotor_model: dynamic`` the plant has each main rotor's Pitt-Peters inflow and
+tip-path plane as states too (twinlift.system ``rotor_dynamics`` and ``accel_h``;
+``signals.ROTOR_STATES``, after the basis' states), at rest at the trim (``rotor_rest``); the
+controller keeps its quasi-steady design model, so its gains do not see them.
 
 **Minimal coordinates (inelastic cables).** The four cable constraints ``g(x1) = 0``
 (|r_i| = l_i) and their derivative ``J(x1) x2 = 0`` (J = dg/dx1 E) leave 48 - 8 = 40
@@ -203,8 +207,18 @@ class OperatingPoint:
     trim: object = None
     source: str = ""
     cache: dict = field(default_factory=dict, repr=False)
-    #: the mission's system.rotor_model (the continuous model has the quasi-steady rotor only)
+    #: the mission's system.rotor_model; "dynamic": r0, the rotor states at rest at the trim
     rotor_model: str = "quasi_steady"
+    r0: np.ndarray | None = None
+
+    @property
+    def dynamic(self) -> bool:
+        return self.rotor_model == "dynamic"
+
+    @property
+    def plant(self) -> "system.Plant":
+        """The physical plant (its model options as run-time inputs, from ``a``)."""
+        return system.Plant(cables=self.cables, rotor_model=self.rotor_model)
 
 
 def operating_point(mission) -> OperatingPoint:
@@ -220,13 +234,17 @@ def operating_point(mission) -> OperatingPoint:
     gen = commands.Commands([], y0, tr.velocity, c.mission.heading, c.mission.time_step_s)
     yc, ycd, ycdd = (np.asarray(v, float)[:, 0] for v in gen(np.array([0.0])))
     P, Pc = m.parameters, m.controller_parameters
-    return OperatingPoint(cables=c.system.cables, x0=np.asarray(tr.x, float), u0=np.asarray(tr.u, float),
-                          T0=np.asarray(tr.T, float), p=mb_params.vector(P, c.system.cables),
-                          pc=mb_params.vector(Pc, c.system.cables), a=m.aero, rho=m.rho,
-                          air_plant=air_p, air_controller=air_c, ctrl=ctrl,
-                          cmd=signals.COMMAND.pack(yc=yc, ycd=ycd, ycdd=ycdd),
-                          design=c.mission.controller_rotor, P=P, trim=tr, source=m.source,
-                          rotor_model=c.system.rotor_model)
+    op = OperatingPoint(cables=c.system.cables, x0=np.asarray(tr.x, float), u0=np.asarray(tr.u, float),
+                        T0=np.asarray(tr.T, float), p=mb_params.vector(P, c.system.cables),
+                        pc=mb_params.vector(Pc, c.system.cables), a=m.aero, rho=m.rho,
+                        air_plant=air_p, air_controller=air_c, ctrl=ctrl,
+                        cmd=signals.COMMAND.pack(yc=yc, ycd=ycd, ycdd=ycdd),
+                        design=c.mission.controller_rotor, P=P, trim=tr, source=m.source,
+                        rotor_model=c.system.rotor_model)
+    if op.dynamic:
+        rest = system.functions(op.plant)["rotor_rest"]
+        op.r0 = np.array(rest(op.x0, op.u0, op.a, op.rho, op.air_plant)).ravel()
+    return op
 
 
 def mixing_matrix(op: OperatingPoint) -> np.ndarray:
@@ -245,12 +263,28 @@ def integral_outputs(op: OperatingPoint) -> list[int]:
 # ------------------------------------------------------------------------------ symbolic loops
 
 def plant_function(op: OperatingPoint) -> ca.Function:
-    """(x, u) -> (xdot, y (Eq. 50 and tensions)) of the physical plant (MX, numbers fixed)."""
-    f = system.functions(system.Plant(cables=op.cables))
-    x, u = ca.MX.sym("x", signals.NX), ca.MX.sym("u", signals.NU)
-    xd, T, _ = f["xdot"](x, u, op.p, op.a, op.rho, op.air_plant)
+    """(x, u) -> (xdot, y (Eq. 50 and tensions)) of the physical plant (MX, numbers fixed).
+    The dynamic rotor: x is the 48 states then the rotor states (signals.ROTOR_STATES), and
+    xdot their derivatives: the velocities' from the wrench with the rotor states' flapping,
+    inflow and harmonics (system accel_h), the rotor states' from system rotor_dynamics."""
+    f = system.functions(op.plant)
+    nr = signals.NR if op.dynamic else 0
+    x, u = ca.MX.sym("x", signals.NX + nr), ca.MX.sym("u", signals.NU)
+    if op.dynamic:
+        xs, r = x[:signals.NX], x[signals.NX:]
+        r_dot, z, hm = f["rotor_dynamics"](xs, u, r, op.a, op.rho, op.air_plant)
+        x2dot, T, _, _ = f["accel_h"](xs, u, z, hm, op.p, op.a, op.rho, op.air_plant)
+        x1dot = ca.mtimes(model.fn("E")(xs[:signals.NX1]), xs[signals.NX1:])
+        xd = ca.vertcat(x1dot, x2dot, r_dot)
+    else:
+        xd, T, _ = f["xdot"](x, u, op.p, op.a, op.rho, op.air_plant)
     y = ca.vertcat(model.fn("outputs")(x[:signals.NX1]), T)
     return ca.Function("plant", [x, u], [xd, y], ["x", "u"], ["xdot", "y"])
+
+
+def _state0(op: OperatingPoint) -> np.ndarray:
+    """The plant's state at the trim: x0, and the rotor states at rest for the dynamic rotor."""
+    return np.r_[op.x0, op.r0] if op.dynamic else op.x0
 
 
 def sas_function(op: OperatingPoint) -> ca.Function:
@@ -288,8 +322,8 @@ def plant_jacobians(op: OperatingPoint):
     """(A, B, C, D, y0) of the plant at the trim: d(xdot, y)/d(x, u) (cached on op)."""
     if "plant" not in op.cache:
         plant = plant_function(op)
-        (A, B), (C, D) = _jacobians(plant, [op.x0, op.u0])
-        op.cache["plant"] = (A, B, C, D, np.array(plant(op.x0, op.u0)[1]).ravel())
+        (A, B), (C, D) = _jacobians(plant, [_state0(op), op.u0])
+        op.cache["plant"] = (A, B, C, D, np.array(plant(_state0(op), op.u0)[1]).ravel())
     return op.cache["plant"]
 
 
@@ -299,10 +333,11 @@ def plant_jacobians(op: OperatingPoint):
 class TwinLinearization:
     """``dq/dt = A q + B d``, ``dy = C q + D d`` about a trim, for one loop.
 
-    q: the reduced states (state_names: the basis' names, then the integral states of the
-    outer loop); d: the inputs (input_names, rad or in); y: OUTPUT_NAMES (ft, rad, lb).
+    q: the reduced states (state_names: the basis' names, the rotor states of the dynamic
+    rotor, then the integral states of the outer loop); d: the inputs (input_names, rad or
+    in); y: OUTPUT_NAMES (ft, rad, lb).
     basis: the tangent-space Basis (dx = basis.T q[:n]); x0, u0, y0: the trim; loop, inputs,
-    cables. A_full... the same model on all 48 states (plus integral states), before the
+    cables. A_full... the same model on all 48 states (plus rotor and integral states), before the
     reduction (inelastic cables: 8 spurious zero eigenvalues). lag_gain: max |dg/du_prev|
     of the outer law (0 to rounding at a trim). K_x, K_xi, K_d: the loop's linear control
     law (u - u0 = K_x dx + K_xi xi + K_d d, dx on the 48 states)."""
@@ -344,6 +379,8 @@ class TwinLinearization:
             if n.startswith("xi_"):
                 out = n[3:]
                 units.append("ft s" if signals.OUTPUTS.index(out) < 8 else "rad s")
+            elif n in signals.ROTOR_STATES:
+                units.append("rad" if n.startswith(("a1", "b1")) else "-")
             elif n in signals.STATE:
                 k = signals.STATE.index(n)
                 units.append(("ft", "ft", "ft", "rad", "rad", "rad", "ft/s", "ft/s", "ft/s", "rad/s", "rad/s",
@@ -425,36 +462,43 @@ def linearize(mission, loop: str = "bare", inputs: str = "blade", basis: str = "
     if inputs not in INPUTS:
         raise ConfigError(f"inputs: expected one of {', '.join(INPUTS)}, got {inputs!r}")
     op = operating_point(mission) if op is None else op
-    if op.rotor_model != "quasi_steady":
-        raise ConfigError(f"system.rotor_model: the continuous-time linear model has the quasi-steady rotor only, "
-                          f"got {op.rotor_model!r}; linearize the closed-loop step "
-                          "(twinlift.linear.linearize_step, with the rotor states) or one helicopter "
-                          "(twinlift.linearize.linearize(rotor_model='dynamic'))")
     Ap, Bp, Cp, Dp, y0 = plant_jacobians(op)
     Kx, Kxi, Kd, ii, lag = _loop_gains(op, loop)
     if inputs == "stick":
         Kd = Kd @ mixing_matrix(op)
     ni = len(ii)
-    # the loop on all 48 states (+ integral states)
+    nr = signals.NR if op.dynamic else 0
+    Kx = np.hstack([Kx, np.zeros((signals.NU, nr))])  # the laws do not see the rotor states
+    nxp = signals.NX + nr
+    # the loop on all 48 states (+ rotor states, + integral states)
     A_f = np.block([[Ap + Bp @ Kx, Bp @ Kxi],
-                    [-_output_rows(ii) @ Cp[:signals.NY] if ni else np.zeros((0, signals.NX)),
+                    [-_output_rows(ii) @ Cp[:signals.NY] if ni else np.zeros((0, nxp)),
                      np.zeros((ni, ni))]])
     B_f = np.vstack([Bp @ Kd, np.zeros((ni, signals.NU))])
     C_f = np.hstack([Cp + Dp @ Kx, Dp @ Kxi])
     D_f = Dp @ Kd
     bs = tangent_basis(op.x0, op.p, op.cables, basis)
-    n = bs.n
-    T = np.block([[bs.T, np.zeros((signals.NX, ni))], [np.zeros((ni, n)), np.eye(ni)]])
-    L = np.block([[bs.L, np.zeros((n, ni))], [np.zeros((ni, signals.NX)), np.eye(ni)]])
+    T = _block_diag(bs.T, np.eye(nr), np.eye(ni))
+    L = _block_diag(bs.L, np.eye(nr), np.eye(ni))
     A = L @ A_f @ T
     inv_err = float(np.max(np.abs(A_f @ T - T @ A))) / max(1.0, float(np.max(np.abs(A_f))))
-    names = bs.names + tuple(f"xi_{signals.OUTPUTS[k]}" for k in ii)
+    names = bs.names + (signals.ROTOR_STATES if nr else ()) + tuple(f"xi_{signals.OUTPUTS[k]}" for k in ii)
     in_names = tuple(signals.CONTROLS) if inputs == "blade" else STICK_INPUTS
     return TwinLinearization(A=A, B=L @ B_f, C=C_f @ T, D=D_f, state_names=names, input_names=in_names,
                              output_names=OUTPUT_NAMES, basis=bs, loop=loop, inputs=inputs, cables=op.cables,
                              x0=op.x0, u0=op.u0, y0=y0, A_full=A_f, B_full=B_f, C_full=C_f, D_full=D_f,
                              K_x=Kx, K_xi=Kxi, K_d=Kd, integral_outputs=tuple(ii), lag_gain=lag,
                              invariance_error=inv_err, op=op)
+
+
+def _block_diag(*blocks) -> np.ndarray:
+    rows, cols = sum(b.shape[0] for b in blocks), sum(b.shape[1] for b in blocks)
+    out = np.zeros((rows, cols))
+    i = j = 0
+    for b in blocks:
+        out[i:i + b.shape[0], j:j + b.shape[1]] = b
+        i, j = i + b.shape[0], j + b.shape[1]
+    return out
 
 
 def _output_rows(ii) -> np.ndarray:
@@ -479,6 +523,9 @@ class NonlinearLoop:
     control is the control itself (two passes of the law: u = g(x, g(x, u0, xi), xi))."""
 
     def __init__(self, op: OperatingPoint, loop: str, dt: float = 0.0125):
+        if op.dynamic:
+            raise ConfigError("system.rotor_model: the nonlinear check of the continuous loops has the "
+                              "quasi-steady rotor only; fly the mission (its step has the rotor states)")
         self.op, self.loop, self.dt = op, loop, dt
         plant = plant_function(op)
         ii = integral_outputs(op) if loop == "outer" else []

@@ -21,7 +21,9 @@ bar's horizontal offsets from the helicopters' mid-point (the **load pendulum** 
 across the bar; the bar's swing across), the helicopter attitudes and headings, the bar's
 yaw and spin and the load's tilt and yaw. Entries are scaled so that 1 ft ~ 1 deg (as
 twinlift.linearize does for one helicopter). The bar axis is the trim's (psi3; -45 deg in
-the paper's hover). Elastic cables add the four cable stretches (ft, group "cable stretch").
+the paper's hover). Elastic cables add the four cable stretches (ft, group "cable stretch"),
+the dynamic rotor its states (groups "rotor inflow" and "rotor flapping"; an inflow ratio of
+0.01 and 1 deg of tip-path-plane tilt count as 1 ft).
 
 **Name.** The group (:data:`GROUPS`) with the largest share of the squared scaled shape
 names the mode; a second group with at least :data:`SECOND_SHARE` is added ("with ...");
@@ -162,14 +164,31 @@ def _num(v):
 
 
 STRETCH = ("stretch1", "stretch2", "stretch3", "stretch4")
+#: the dynamic rotor's states as mode coordinates (signals.ROTOR_STATES), scaled as one
+#: helicopter's (twinlift.linearize.DYNAMIC_MODE_SCALE): an inflow ratio of 0.01 and 1 deg of
+#: tip-path-plane tilt count as 1 ft
+ROTOR = signals.ROTOR_STATES
+ROTOR_SCALE = np.array([0.01 if n.startswith("lambda") else math.radians(1.0) for n in ROTOR])
+ROTOR_GROUPS = {"rotor inflow": tuple(n for n in ROTOR if n.startswith("lambda")),
+                "rotor flapping": tuple(n for n in ROTOR if n.startswith(("a1", "b1")))}
+
+
+def _extra(n: int) -> tuple:
+    """The coordinates after COORDINATES in a shape of length n: the cable stretches (elastic
+    cables), the rotor states (dynamic rotor), or both, in that order."""
+    k = n - len(COORDINATES)
+    return ((STRETCH if k in (len(STRETCH), len(STRETCH) + len(ROTOR)) else ())
+            + (ROTOR if k in (len(ROTOR), len(STRETCH) + len(ROTOR)) else ()))
 
 
 def _keys(n: int) -> list:
-    return list(COORDINATES) + (list(STRETCH) if n > len(COORDINATES) else [])
+    return list(COORDINATES) + list(_extra(n))
 
 
 def _groups(n: int) -> dict:
-    return {**GROUPS, "cable stretch": STRETCH} if n > len(COORDINATES) else GROUPS
+    extra = _extra(n)
+    return {**GROUPS, **({"cable stretch": STRETCH} if STRETCH[0] in extra else {}),
+            **(ROTOR_GROUPS if ROTOR[0] in extra else {})}
 
 
 def _shares(c: np.ndarray) -> dict:
@@ -246,6 +265,8 @@ def modes(lin, neutral: float = NEUTRAL) -> list:
     extra = None if isinstance(lin, tuple) else _stretch_rows(lin)
     if extra is not None:
         W = np.vstack([W, extra])
+    names = () if isinstance(lin, tuple) else tuple(lin.state_names)
+    rotor = [names.index(r) for r in ROTOR] if ROTOR[0] in names else None
     lam, V = np.linalg.eig(np.asarray(A, float))
     out, zero = [], []
     for k in range(len(lam)):
@@ -258,6 +279,8 @@ def modes(lin, neutral: float = NEUTRAL) -> list:
         if abs(e.imag) <= 1e-12:
             e = complex(e.real, 0.0)
         c = W @ (T @ V[:n, k])[:signals.NX1]
+        if rotor is not None:
+            c = np.r_[c, V[rotor, k] / ROTOR_SCALE]
         scale = np.max(np.abs(c)) if np.max(np.abs(c)) > 0 else 1.0
         c = c / scale
         # phase: the largest entry real and positive
