@@ -449,6 +449,39 @@ def test_the_dynamic_rotor_continuous_loop_has_the_steps_unstable_pitch_pair(dyn
     assert all(md.name.startswith("rotor") for md in fast) and sum(md.multiplicity for md in fast) >= 6
 
 
+
+def test_a_faster_pitch_rate_loop_makes_the_paper_controller_fly_the_dynamic_rotor():
+    """The remedy of docs/uh60.md 11.7 (examples/paper_mission_dynamic_rotor.yaml): Table 3's
+    gains with the pitch attitudes' K_D at 20 /s instead of 4 /s. The continuous outer loop
+    against the dynamic rotor at hover then has no root above +0.005 /s; at 16 /s the pitch
+    pair is still unstable (measured +0.07 /s). The example's gains are Table 3's elsewhere."""
+    from twinlift import Mission, config, controller, linear
+    example = EX / "paper_mission_dynamic_rotor.yaml"
+    KD = list(config.load(example).mission.gains.K_D)
+    changed = [k for k in range(len(KD)) if KD[k] != controller.TABLE3["K_D"][k]]
+    assert changed == [9, 12] and KD[9] == KD[12] == 20.0  # theta1, theta2
+    worst = {}
+    for kd in (16.0, 20.0):
+        gains = [kd if k in changed else v for k, v in enumerate(KD)]
+        m = Mission.from_yaml(example, [f"mission.gains.K_D={gains}"])
+        worst[kd] = float(np.max(linear.linearize(m, "outer").eigenvalues().real))
+    assert worst[20.0] < 0.005 and worst[16.0] > 0.03
+
+
+def test_the_controller_holds_the_dynamic_rotors_forward_flight_trim():
+    """Against the dynamic rotor the controller's design model is that plant's quasi-steady
+    limit (the steady inflow gradient, like its trim): at a 20-kt trim the law gives the
+    trim's control back (the outer loop's linearization needs it), where the uniform-inflow
+    design model of the mission's data would not."""
+    from twinlift import Mission, linear, simulate
+    m = Mission.from_yaml(EX / "paper_mission.yaml", ["system.rotor_model=dynamic", "trim.airspeed_kt=20"])
+    op = linear.operating_point(m)
+    args = (op.x0, op.u0, np.zeros(14), op.cmd, op.air_controller, op.pc, op.a, op.rho, op.ctrl)
+    u = np.array(linear.law_function(op)(op.x0, op.u0, np.zeros(14))).ravel()
+    assert np.abs(u - op.u0).max() < 1e-9
+    uniform = np.array(simulate.control_law(op.design, "paper")(*args)[0]).ravel()
+    assert np.abs(uniform - op.u0).max() > 1e-3
+
 def test_the_nonlinear_loop_check_refuses_the_dynamic_rotor(dynamic):
     from twinlift import linear
     from twinlift.errors import ConfigError

@@ -300,6 +300,21 @@ def test_the_table4_model_flies_the_papers_mission_as_the_default_does(paper_run
     d, d0 = run.series, paper_run.series
     assert (d["theta1"] - d0["theta1"]).abs().max() > 0.1  # measured 0.27 deg (roll 0.50)
 
+
+@pytest.mark.slow
+def test_the_dynamic_rotor_example_flies_the_papers_mission(paper_run):
+    """examples/paper_mission_dynamic_rotor.yaml: against the dynamic rotor, with the pitch
+    attitudes' K_D at 20 /s, the paper's mission holds the same claims as the quasi-steady
+    plant with Table 3's gains (14 of 15), with the figures of docs/uh60.md 11.7; with Table
+    3's gains it stops before the move's middle (test above and docs)."""
+    run = Mission.from_yaml(EX / "paper_mission_dynamic_rotor.yaml").run()
+    c, c0 = run.summary["paper_claims"], paper_run.summary["paper_claims"]
+    assert run.complete
+    assert {k: v["status"] for k, v in c.items()} == {k: v["status"] for k, v in c0.items()}
+    for key, value in (("tracking_overshoot", 13.4), ("lateral_deviation", 3.62), ("attitudes", 6.72),
+                       ("controls_within_limits", 0.494), ("tension_difference_bound", 881.0)):
+        assert c[key]["value"] == pytest.approx(value, rel=0.02), key
+
 @pytest.mark.slow
 def test_elastic_cables_example_flies():
     run = Mission.from_yaml(EX / "elastic_cables.yaml").run()

@@ -301,7 +301,7 @@ def sas_function(op: OperatingPoint) -> ca.Function:
 def law_function(op: OperatingPoint) -> ca.Function:
     """(x, u_prev, xi (14)) -> u (8, rad): the paper's controller with the SAS
     (twinlift.simulate.control_law) at the trim's command, air and parameters."""
-    law = simulate.control_law(op.design, "paper")
+    law = simulate.control_law(op.design, "paper", rotor_model=op.rotor_model)
     x, up, xi = ca.MX.sym("x", signals.NX), ca.MX.sym("u_prev", signals.NU), ca.MX.sym("xi", signals.NY)
     u = law(x, up, xi, op.cmd, op.air_controller, op.pc, op.a, op.rho, op.ctrl)[0]
     return ca.Function("outer_law", [x, up, xi], [u], ["x", "u_prev", "xi"], ["u"])

@@ -102,7 +102,7 @@ def step_name(plant: system.Plant, scheme: str, flapping: str, design: str, outp
 
 @functools.lru_cache(maxsize=8)
 def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str = "control_law",
-                options: tuple | None = None) -> ca.Function:
+                options: tuple | None = None, rotor_model: str = "quasi_steady") -> ca.Function:
     """SX function of steps 1-3: (x, u_prev, xi, cmd, air_c, pc, ac, rho, c) -> (u, u_in,
     u_out, d_delta, y, y', v, f*, D, saturated).
 
@@ -122,13 +122,16 @@ def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str 
     outputs "paper" are Eq. 50 (y = C1 x1, with the generated grad_x1(E x2)); "attachment"
     replaces the helicopter c.g.s by their attachment points (controller.hold_outputs),
     for the trim's hold loop. options: the model options of the controller's model
-    (system.Plant.options; None: run-time inputs).
+    (system.Plant.options; None: run-time inputs). rotor_model: the plant's; against the
+    dynamic rotor the design model is that plant's quasi-steady limit (the steady inflow
+    gradient, mr_inflow_gradient = 1, as its trim), not the uniform inflow a mission's data
+    may say: otherwise the controller would not hold the plant's own trim in forward flight.
     """
     if outputs not in OUTPUT_SETS:
         raise ValueError(f"outputs must be one of {OUTPUT_SETS}, got {outputs!r}")
     if design not in DESIGNS:
         raise ValueError(f"design must be one of {DESIGNS}, got {design!r}")
-    law_plant = system.Plant(cables="inelastic", options=options)
+    law_plant = system.Plant(cables="inelastic", options=options, rotor_model=rotor_model)
     f = system.functions(law_plant)
     x = ca.SX.sym("x", signals.NX)
     u_prev = ca.SX.sym("u_prev", signals.NU)
@@ -328,7 +331,8 @@ def step_parts(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
     cores the largest compiles while the other two follow each other."""
     name = step_name(plant, scheme, flapping, design, outputs)
     # the largest part first: its compiler starts while the others are built
-    return compiled.Parts([lambda: control_law(design, outputs, name=f"{name}_law", options=plant.options),
+    return compiled.Parts([lambda: control_law(design, outputs, name=f"{name}_law", options=plant.options,
+                                               rotor_model=plant.rotor_model),
                            lambda: plant_first_stage(plant, flapping, name=f"{name}_first"),
                            lambda: plant_rest(plant, scheme, flapping, name=f"{name}_rest")],
                           lambda parts: _join(*parts, name, dynamic=plant.dynamic))
