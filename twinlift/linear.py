@@ -15,7 +15,8 @@ CasADi's (exact), taken at the trim ``(x0, u0)`` of :meth:`twinlift.Mission.trim
 ``system.rotor_model: dynamic`` the plant has each main rotor's Pitt-Peters inflow and
 tip-path plane as states too (twinlift.system ``rotor_dynamics`` and ``accel_h``;
 ``signals.ROTOR_STATES``, after the basis' states), at rest at the trim (``rotor_rest``); the
-controller keeps its quasi-steady design model, so its gains do not see them.
+controller keeps its quasi-steady design model (that plant's quasi-steady limit,
+simulate.control_law), so its gains do not see them.
 
 **Minimal coordinates (inelastic cables).** The four cable constraints ``g(x1) = 0``
 (|r_i| = l_i) and their derivative ``J(x1) x2 = 0`` (J = dg/dx1 E) leave 48 - 8 = 40
@@ -70,6 +71,7 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
+from scipy.linalg import block_diag
 
 from . import commands, model, params as mb_params, sas, signals, simulate, system
 from .aero import uh60
@@ -478,8 +480,8 @@ def linearize(mission, loop: str = "bare", inputs: str = "blade", basis: str = "
     C_f = np.hstack([Cp + Dp @ Kx, Dp @ Kxi])
     D_f = Dp @ Kd
     bs = tangent_basis(op.x0, op.p, op.cables, basis)
-    T = _block_diag(bs.T, np.eye(nr), np.eye(ni))
-    L = _block_diag(bs.L, np.eye(nr), np.eye(ni))
+    T = block_diag(bs.T, np.eye(nr), np.eye(ni))
+    L = block_diag(bs.L, np.eye(nr), np.eye(ni))
     A = L @ A_f @ T
     inv_err = float(np.max(np.abs(A_f @ T - T @ A))) / max(1.0, float(np.max(np.abs(A_f))))
     names = bs.names + (signals.ROTOR_STATES if nr else ()) + tuple(f"xi_{signals.OUTPUTS[k]}" for k in ii)
@@ -489,16 +491,6 @@ def linearize(mission, loop: str = "bare", inputs: str = "blade", basis: str = "
                              x0=op.x0, u0=op.u0, y0=y0, A_full=A_f, B_full=B_f, C_full=C_f, D_full=D_f,
                              K_x=Kx, K_xi=Kxi, K_d=Kd, integral_outputs=tuple(ii), lag_gain=lag,
                              invariance_error=inv_err, op=op)
-
-
-def _block_diag(*blocks) -> np.ndarray:
-    rows, cols = sum(b.shape[0] for b in blocks), sum(b.shape[1] for b in blocks)
-    out = np.zeros((rows, cols))
-    i = j = 0
-    for b in blocks:
-        out[i:i + b.shape[0], j:j + b.shape[1]] = b
-        i, j = i + b.shape[0], j + b.shape[1]
-    return out
 
 
 def _output_rows(ii) -> np.ndarray:

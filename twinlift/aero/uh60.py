@@ -24,8 +24,9 @@ on both rotors (``mr_tip_loss``, ``tr_tip_loss``, ``mr_kappa``, ``tr_kappa``, ``
 GenHel's wake-skew interference factors at the stabilator and fin (``tail_wake_model``), GenHel's
 stabilator lift and drag tables (``hs_surface_tables``, :func:`empennage.table_coefficients`), the
 tail rotor's thrust-proportional coning and fin blockage (``tr_coning_deg_per_lb``,
-``tr_blockage``, ``tr_blockage_kt``), and the steady inflow gradient (``mr_inflow_gradient``). They are assembled here from the component modules'
-public functions (:func:`_lift_rotor` explains how the tip loss reuses :mod:`.rotor`).
+``tr_blockage``, ``tr_blockage_kt``), and the steady inflow gradient (``mr_inflow_gradient``).
+They are assembled here from the component modules' public functions (:func:`_lift_rotor`
+explains how the tip loss reuses :mod:`.rotor`).
 """
 
 from __future__ import annotations
