@@ -360,3 +360,25 @@ def test_dynamic_rotor_keeps_the_slow_modes_and_couples_the_fast_ones(dynamic_ho
     assert len(fast_d) == 2 and all(abs(e.imag) > 0.5 for e in fast_d)
     names = [m.name for m in lz.modes(dynamic_hover.A, dynamic_hover.state_names, lz.DYNAMIC_MODE_SCALE)]
     assert sum("inflow" in n or "flapping" in n for n in names) >= 2
+
+
+def test_dynamic_rotor_keeps_the_slow_modes_at_40_kt():
+    """The same comparison in forward flight (docs/uh60.md 11.7, 40 kt): the six roots slower
+    than 1.2 rad/s, the unstable +0.29 /s divergence among them, move by less than 5 %
+    against the quasi-steady rotor with the same steady inflow; the five rotor modes lie beyond
+    8 rad/s; the fast body pair (-2.77 +/- 0.62j /s) stays a pair, more oscillatory with the
+    rotor lag (-2.89 +/- 1.36j /s)."""
+    P = uh60.load_params()
+    ed = np.linalg.eigvals(lz.linearize(P, 40.0, rotor_model="dynamic").A)
+    eq = np.linalg.eigvals(lz.linearize({**P, "mr_inflow_gradient": 1.0}, 40.0).A)
+    slow_q = sorted((e for e in eq if 1e-9 < abs(e) < 1.2), key=lambda e: (e.real, e.imag))
+    slow_d = sorted((e for e in ed if 1e-9 < abs(e) < 1.2), key=lambda e: (e.real, e.imag))
+    assert len(slow_q) == len(slow_d) == 6
+    for a, b in zip(slow_q, slow_d):
+        assert abs(a - b) < 0.05 * abs(a), (a, b)
+    assert max(e.real for e in slow_d) == pytest.approx(0.29, abs=0.02)
+    assert sum(abs(e) > 8.0 for e in ed) == 5
+    fast_q = [e for e in eq if abs(e) > 1.2]
+    fast_d = [e for e in ed if 1.2 < abs(e) < 8.0]
+    assert len(fast_q) == len(fast_d) == 2
+    assert max(abs(e.imag) for e in fast_d) > 1.5 * max(abs(e.imag) for e in fast_q)
