@@ -1,9 +1,10 @@
 """Twin-lift linearization (twinlift.linear) and modes (twinlift.modes), docs/modes.md.
 
-Fast tier (about 20 s): the reduced model's size and basis independence, the linear model
+Fast tier (about 40 s): the reduced model's size and basis independence, the linear model
 against the nonlinear continuous closed loop (RK4 with projection) for the three loops,
 mode names, the single-helicopter hover modes of docs/sas.md, the slow load-swing mode,
-the CLI. Slow: the compiled step against its own linearization (building the step's
+the CLI, the dynamic rotor (its rotor roots against their formulas, the unstable pitch pair
+against the step's, the faster pitch-rate loop that removes it). Slow: the compiled step against its own linearization (building the step's
 graph takes 10 s), elastic cables, the swing half-life measured on the nonlinear plant.
 """
 
