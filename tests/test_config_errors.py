@@ -40,6 +40,10 @@ CASES = [
      "rotor_model, air_density_slug_ft3, parameters, aero, sas, limits_deg"),
     ("rotor-model", "system:\n  rotor_model: dynamical\n", [],
      f"{F}: system.rotor_model: expected one of 'quasi_steady' or 'dynamic', got 'dynamical'"),
+    ("flapping-of-the-dynamic-rotor", "system:\n  rotor_model: dynamic\n", ["mission.plant_flapping=physical"],
+     f"{F} (--set mission.plant_flapping=physical): mission.plant_flapping: expected the default 'lagged' with "
+     "system.rotor_model: dynamic (that plant's flapping is a state; the key chooses the quasi-steady plant's, "
+     "Eq. 41 or 39), got 'physical'"),
     ("unknown-segment", SEG3.replace("{channel: xbar, start_s: 5, duration_s",
                                      "{channel: xbar, start_s: 5, duraton_s"), [],
      f"{F}: mission.segments[1].duraton_s: unknown key (did you mean 'duration_s'?); valid keys here: "

@@ -536,6 +536,12 @@ class MissionFile(_Strict):
             Pc = dict(P)
             Pc.update(self.mission.controller_model_parameters)
             bridle(Pc, ("mission", "controller_model_parameters"))
+        if self.system.rotor_model == "dynamic" and self.mission.plant_flapping != "lagged":
+            # the default (as paper_mission.yaml writes it) stands for "not chosen"
+            raise At(("mission", "plant_flapping"),
+                     f"expected the default 'lagged' with system.rotor_model: dynamic (that plant's flapping "
+                     f"is a state; the key chooses the quasi-steady plant's, Eq. 41 or 39), "
+                     f"got {show(self.mission.plant_flapping)}")
         for k, g in enumerate(self.atmosphere.gusts):
             if g.start_s > self.mission.end_time_s:
                 raise At(("atmosphere", "gusts", k, "start_s"),
