@@ -49,6 +49,10 @@ def test_overrides_and_unknown_key():
     assert uh60.load_params({"rho": 0.002})["rho"] == 0.002
     with pytest.raises(KeyError, match="did you mean 'rho'"):
         uh60.load_params({"rhoo": 0.002})
+    from twinlift.errors import ConfigError
+    with pytest.raises(ConfigError, match="hs_surface_tables: expected 0 or 1"):
+        uh60.load_params({"hs_surface_tables": 2.0})
+    assert uh60.load_params({"hs_surface_tables": 1})["hs_surface_tables"] == 1
 
 
 def test_data_cross_checks_against_transcriptions():

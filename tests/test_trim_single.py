@@ -207,6 +207,9 @@ def test_cli_table_and_set(capsys):
     (["--single", "--airspeed-kt", "1", "--set", "rhoo=0.002"], "did you mean 'rho'"),
     (["--single", "--airspeed-kt", "1", "--set", "rho=abc"], "expected a number in slug/ft^3"),
     (["--single", "--airspeed-kt", "1", "--set", "rho"], "expected NAME=VALUE"),
+    (["--single", "--airspeed-kt", "20", "--set", "hs_surface_tables=2"],
+     "--set hs_surface_tables=2: expected 0 or 1 (a model option"),
+    (["--single", "--airspeed-kt", "20", "--set", "tail_wake_model=0.5"], "expected 0 or 1"),
     (["--single"], "--airspeed-kt"),
     ([], "nothing to trim"),
 ])

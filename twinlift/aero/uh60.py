@@ -37,6 +37,7 @@ from pathlib import Path
 import casadi as ca
 
 from twinlift import tables
+from twinlift.errors import ConfigError
 
 from . import controls, empennage, fuselage, main_rotor, rotor, tail_rotor
 from . import frames as fr
@@ -84,9 +85,16 @@ def load_params(overrides: dict | None = None) -> dict:
     """UH-60A parameters ``name -> float`` from ``data/uh60.yaml``, with ``overrides`` applied.
 
     Override values are kept as given (floats or CasADi symbols). An unknown name raises
-    ``twinlift.errors.UnknownNameError`` (a KeyError) with the closest known name suggested.
+    ``twinlift.errors.UnknownNameError`` (a KeyError) with the closest known name suggested; a
+    model option (:data:`MODEL_OPTIONS`) given as a number other than 0 or 1 a ConfigError.
     """
-    return tables.values(RESOURCE, overrides, what="UH-60 parameter")
+    P = tables.values(RESOURCE, overrides, what="UH-60 parameter")
+    for name in MODEL_OPTIONS:
+        v = P[name]
+        if isinstance(v, (int, float)) and float(v) not in (0.0, 1.0):
+            raise ConfigError(f"{name}: expected 0 or 1 (a model option: it chooses between equations; "
+                              f"twinlift/aero/data/uh60.yaml), got {v:g}")
+    return P
 
 
 def flapping(z):

@@ -84,6 +84,9 @@ def parse_sets(items) -> dict:
             raise UsageError(f"--set {name}={text}: expected a number in {table[name]['unit']}") from None
         if not math.isfinite(value):
             raise UsageError(f"--set {name}={text}: expected a finite number in {table[name]['unit']}")
+        if name in uh60.MODEL_OPTIONS and value not in (0.0, 1.0):
+            raise UsageError(f"--set {name}={text}: expected 0 or 1 (a model option: it chooses between equations; "
+                             "twinlift/aero/data/uh60.yaml)")
         out[name] = value
     return out
 
