@@ -279,8 +279,38 @@ def section_campaign(args, R):
     R["campaign"] = benchmark_throughput(MISSION, samples=8 if args.quick else 16, line=line)
 
 
+def plant_variants() -> dict:
+    """--set items of the paper's mission for the plants of issue 17, from their example files:
+    the dynamic rotor with its pitch-rate gain, and the Table 4 set of UH-60 options."""
+    from twinlift import config
+    dyn = config.load(ROOT / "examples" / "paper_mission_dynamic_rotor.yaml")
+    t4 = config.load(ROOT / "examples" / "paper_mission_table4_model.yaml")
+    return {"the paper's (quasi-steady rotor)": [],
+            "dynamic rotor (paper_mission_dynamic_rotor.yaml)": [
+                f"system.rotor_model={dyn.system.rotor_model}", f"mission.gains.K_D={list(dyn.mission.gains.K_D)}"],
+            "the Table 4 set (paper_mission_table4_model.yaml)": [
+                f"system.aero.uh60.{k}={v}" for k, v in t4.system.aero.uh60.items()]}
+
+
+def section_plants(args, R):
+    end = 10 if args.quick else 112
+    print(f"\n7. The plants of issue 17: {end} s of the paper's mission, flights interleaved in one process")
+    import twinlift as tl
+    from twinlift import mission
+    setups = {k: tl.Mission.from_yaml(MISSION, [*shortened(end), *sets]).prepare()
+              for k, sets in plant_variants().items()}
+    times = {k: [] for k in setups}
+    for _ in range(args.repeat):
+        for k, setup in setups.items():
+            times[k].append(mission.fly(setup).wall_seconds)
+    base = best(times[next(iter(setups))])
+    for k, v in times.items():
+        line(f"flight, {k}", s(best(v)), f"{best(v) / base:.2f} x the paper's")
+    R["plants"] = {k: best(v) for k, v in times.items()}
+
+
 SECTIONS = {"paper": section_paper, "e2e": section_e2e, "cold": section_cold, "numbers": section_numbers,
-            "recipe": section_recipe, "campaign": section_campaign}
+            "recipe": section_recipe, "campaign": section_campaign, "plants": section_plants}
 QUICK_SKIP = {"cold", "recipe", "campaign"}
 
 
