@@ -3,8 +3,8 @@
 # docs/uh60.md 11.7), with the one change of the paper's controller that makes it fly:
 # a faster pitch-rate loop, K_D of theta1 and theta2 20 /s instead of Table 3's 4 /s.
 # With Table 3's gains the loop is unstable against this rotor (+0.54 /s at 2.85 rad/s, the
-# helicopters' pitch with the rotor flapping) and the run stops at 11 s; from about 18 /s the
-# pair is stable (20 to 40 /s at hover: the closed loop's largest real part below +0.01 /s).
+# helicopters' pitch with the rotor flapping) and the run stops at 11 s; the pair turns stable
+# between 16 and 20 /s (20 to 40 /s at hover: the closed loop's largest real part below +0.01 /s).
 # The controller keeps its quasi-steady design model: the plant's quasi-steady limit (the
 # steady inflow gradient), which is also its trim.
 system:
