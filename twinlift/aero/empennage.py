@@ -102,15 +102,24 @@ def table_key(prefix, coefficient, alpha_deg):
     return f"{prefix}_tab_{coefficient}_{sign}{abs(alpha_deg):02d}"
 
 
+def table_weights(x, grid):
+    """The weight of each node of the ascending (possibly uneven) ``grid`` in the piecewise-linear
+    interpolation at ``x``, held at the end nodes beyond the grid (they sum to 1)."""
+    xc = fr.clip(x, float(grid[0]), float(grid[-1]))
+    out = []
+    for k, g in enumerate(grid):
+        up = (xc - grid[k - 1]) / (g - grid[k - 1]) if k > 0 else 1.0
+        down = (grid[k + 1] - xc) / (grid[k + 1] - g) if k + 1 < len(grid) else 1.0
+        out.append(ca.fmax(ca.fmin(up, down), 0.0))
+    return out
+
+
 def table1(x, grid, values):
     """Piecewise-linear ``y(x)`` through ``values`` at the ascending (possibly uneven) ``grid``, held
     at the end values beyond it, as GenHel's ``table_lookup`` ([JGH] table_lookup.jl)."""
-    xc = fr.clip(x, float(grid[0]), float(grid[-1]))
     y = 0.0
-    for k, (g, v) in enumerate(zip(grid, values)):
-        up = (xc - grid[k - 1]) / (g - grid[k - 1]) if k > 0 else 1.0
-        down = (grid[k + 1] - xc) / (grid[k + 1] - g) if k + 1 < len(grid) else 1.0
-        y = y + ca.fmax(ca.fmin(up, down), 0.0) * v
+    for w, v in zip(table_weights(x, grid), values):
+        y = y + w * v
     return y
 
 

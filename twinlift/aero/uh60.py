@@ -228,14 +228,19 @@ def _inflow_gradient(kin, lam, P):
     on = P["mr_inflow_gradient"]
     if _is_number(on, 0.0):
         return None
-    e2 = P["eps_inflow"] * P["eps_inflow"]
-    v_t = ca.sqrt(kin.mux * kin.mux + kin.muy * kin.muy + lam * lam + e2)
-    a_l = ca.sqrt(lam * lam + e2)
+    v_t, a_l = _skew_speeds(kin, lam, P)
     d = v_t + a_l
     lam_0 = kin.muz - lam
     g = on * INFLOW_GRADIENT * lam_0 / d
     dg = on * INFLOW_GRADIENT * (-d - lam_0 * (lam / v_t + lam / a_l)) / (d * d)
     return g, dg
+
+
+def _skew_speeds(kin, lam, P):
+    """``(V_T, |lambda|)``, regularized by ``eps_inflow`` as in Glauert's law: the flow through the
+    disk and its normal part, whose sum is the denominator of ``tan(chi/2) = mu/(V_T + |lambda|)``."""
+    e2 = P["eps_inflow"] * P["eps_inflow"]
+    return (ca.sqrt(kin.mux * kin.mux + kin.muy * kin.muy + lam * lam + e2), ca.sqrt(lam * lam + e2))
 
 
 def _gradient_harmonics(kin, g):
@@ -400,24 +405,19 @@ _WAKE_A1 = (("m6", -6.0), ("0", 0.0), ("p6", 6.0))
 _WAKE_CHI = tuple(range(0, 101, 10))
 
 
-def _hat(x, x0, h):
-    """Linear-interpolation weight of node ``x0`` (spacing ``h``) at ``x``."""
-    return ca.fmax(1.0 - ca.fabs(x - x0) / h, 0.0)
-
-
 def _tail_wake(kin_mr, lam, a1, P):
     """GenHel's wake skew ``chi = atan2(mu_x, |lambda|) + a1`` (deg) and its tail interference factors
-    ``k_zt`` (downwash) and ``k_xt`` (aft), bilinear in ``(chi, a1)`` clipped to [0, 100] x [-6, 6] deg
-    ([JGH] GenHel.jl ``rotor_if``; ``|lambda|`` smoothed with ``wake_lambda_min`` as in
-    :func:`empennage.wake_factor`). Returns a dict (``kzt``, ``kxt``, ``chi_deg``, ``model``)."""
+    ``k_zt`` (downwash) and ``k_xt`` (aft), bilinear in ``(chi, a1)``, held beyond [0, 100] x [-6, 6]
+    deg ([JGH] GenHel.jl ``rotor_if``; ``|lambda|`` smoothed with ``wake_lambda_min`` as in
+    :func:`empennage.wake_factor`; weights :func:`empennage.table_weights`). Returns a dict
+    (``kzt``, ``kxt``, ``chi_deg``, ``model``)."""
     lam_abs = ca.sqrt(lam * lam + P["wake_lambda_min"] ** 2)
     a1_deg = a1 / fr.DEG
     chi = ca.atan2(kin_mr.mux, lam_abs) / fr.DEG + a1_deg
-    chi_t, a1_t = fr.clip(chi, 0.0, 100.0), fr.clip(a1_deg, -6.0, 6.0)
-    w_chi = [_hat(chi_t, float(c), 10.0) for c in _WAKE_CHI]
+    w_chi = empennage.table_weights(chi, _WAKE_CHI)
+    w_a1 = empennage.table_weights(a1_deg, [a for _, a in _WAKE_A1])
     kzt = kxt = 0.0
-    for tag, a in _WAKE_A1:
-        wa = _hat(a1_t, a, 6.0)
+    for (tag, _), wa in zip(_WAKE_A1, w_a1):
         kzt = kzt + wa * sum(w * P[f"tail_kzt_a1_{tag}_chi{c:03d}"] for w, c in zip(w_chi, _WAKE_CHI))
         kxt = kxt + wa * sum(w * P[f"tail_kxt_a1_{tag}_chi{c:03d}"] for w, c in zip(w_chi, _WAKE_CHI))
     return {"kzt": kzt, "kxt": kxt, "chi_deg": chi, "model": P["tail_wake_model"]}
@@ -520,16 +520,16 @@ def main_rotor_dynamics(vb, om, u, r, P, rho, wind=None):
     e2 = P["eps_inflow"] * P["eps_inflow"]
     lam_pp = -lam
     mu2 = kin.mux * kin.mux + kin.muy * kin.muy
-    v_t = ca.sqrt(mu2 + lam_pp * lam_pp + e2)
+    v_t, a_l = _skew_speeds(kin, lam, P)
     v_m = (mu2 + lam_pp * (lam_pp + lam0)) / v_t
     if _is_number(kappa, 1.0):
         v_t0, f_t = v_t, ct
     else:
         lam_ideal = lam0 / kappa - kin.muz
         v_t0, f_t = ca.sqrt(mu2 + lam_ideal * lam_ideal + e2), kappa * ct
-    den = v_t + ca.sqrt(lam_pp * lam_pp + e2)
+    den = v_t + a_l
     xx, xy = kin.mux / den, kin.muy / den
-    c = 15.0 * math.pi / 64.0
+    c = INFLOW_GRADIENT / 2.0  # L31 = (15 pi/64) tan(chi/2)
     x2 = xx * xx + xy * xy
     # rows/columns (lambda_0, lambda_1s, lambda_1c); the flight direction is (-X_y, X_x) in (1s, 1c)
     L = ca.blockcat([[0.5, c * xy, -c * xx],
