@@ -642,13 +642,10 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     res = law_f(x, u_prev, xi, op.cmd, ai["controller"], pc, ac, rho, c)
     u = res[0] + d
     y = res[4]
-    if st.plant.dynamic:  # the rotor states are states of the step too
-        x2dot0, T, *first = first_f(x, u, u_prev, ai["plant"], p, a, rho, r)
-        xn, _, rn = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0, first[-1], r)
-    else:  # r is carried unchanged: not a coordinate
-        x2dot0, T, *_ = first_f(x, u, u_prev, ai["plant"], p, a, rho)
-        xn, _ = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0)
-        rn = r
+    # the dynamic rotor's states are states of the step too; the quasi-steady plant carries r
+    # unchanged (not a coordinate)
+    xn, rn, _, (_, T, *_) = simulate.plant_step(first_f, rest_f, st.plant.dynamic, x, u, u_prev, ai["plant"],
+                                                p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(op.cmd)["yc"]
     s_next = ca.vertcat(xn, u, xi + dt * (yc - y), rn)
     out = ca.vertcat(y, T)

@@ -290,6 +290,19 @@ def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
                        ["x", "u", "u_prev", "air", "p", "a", "rho", "dt", "x2dot0"], ["x_next", "drift"])
 
 
+def plant_step(first_f, rest_f, dynamic: bool, x, u, u_prev, air, p, a, rho, dt, r):
+    """The plant's step from its two parts (plant_first_stage, plant_rest): ``(x_next, r_next,
+    drift, (x2', T, flapping, load aerodynamic force, cable-length error, rotor powers))`` of the
+    first stage; the quasi-steady plant carries the rotor states r as they are."""
+    if dynamic:
+        *first, r_dot0 = first_f(x, u, u_prev, air, p, a, rho, r)
+        xn, drift, rn = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0], r_dot0, r)
+        return xn, rn, drift, tuple(first)
+    first = first_f(x, u, u_prev, air, p, a, rho)
+    xn, drift = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0])
+    return xn, r, drift, tuple(first)
+
+
 def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False) -> ca.Function:
     """The MX step over its three parts (callables): (s, cmd, air, p, pc, a, ac, rho, c, dt)
     -> (s_next, out); with h_sizes (the hoisted parts of step_parts_hoisted), one more input
@@ -311,12 +324,8 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     x, u_prev, xi, r = sv["x"], sv["u_prev"], sv["xi"], sv["r"]
     ai = signals.AIR.unpack(air)
     u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac, rho, c)
-    if dynamic:
-        x2dot0, T, flap, f_load, len_err, power, r_dot0 = first_f(x, u, u_prev, ai["plant"], p, a, rho, r)
-        xn, drift, r = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0, r_dot0, r)
-    else:  # r carried as it is
-        x2dot0, T, flap, f_load, len_err, power = first_f(x, u, u_prev, ai["plant"], p, a, rho)
-        xn, drift = rest_f(x, u, u_prev, ai["plant"], p, a, rho, dt, x2dot0)
+    xn, r, drift, (_, T, flap, f_load, len_err, power) = plant_step(first_f, rest_f, dynamic, x, u, u_prev,
+                                                                  ai["plant"], p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(cmd)["yc"]
     s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r)
     out = ca.vertcat(u, u_in, u_out, dd, T, flap, y, ydot, v, fstar, f_load, len_err, sat,
