@@ -283,6 +283,18 @@ def test_other_examples_fly(example):
 
 
 
+def _flies_as_the_paper_mission(example, paper_run, figures):
+    """Fly an example of the paper's mission: complete, the same claim statuses as the paper's
+    mission with the defaults, and the claim figures the docs quote (within 2 %); the run."""
+    run = Mission.from_yaml(EX / example).run()
+    c, c0 = run.summary["paper_claims"], paper_run.summary["paper_claims"]
+    assert run.complete
+    assert {k: v["status"] for k, v in c.items()} == {k: v["status"] for k, v in c0.items()}
+    for key, value in figures.items():
+        assert c[key]["value"] == pytest.approx(value, rel=0.02), key
+    return run
+
+
 @pytest.mark.slow
 def test_the_table4_model_flies_the_papers_mission_as_the_default_does(paper_run):
     """examples/paper_mission_table4_model.yaml (the UH-60 options that meet TM-85890 Table 4,
@@ -290,13 +302,9 @@ def test_the_table4_model_flies_the_papers_mission_as_the_default_does(paper_run
     with the figures the docs quote (overshoot 13.4 ft, lateral deviation 3.64 ft, smallest
     control margin 0.495 deg, peak tension difference 880 lb), and it is another plant: the
     helicopters' pitch attitudes differ during the 26-kt move."""
-    run = Mission.from_yaml(EX / "paper_mission_table4_model.yaml").run()
-    c, c0 = run.summary["paper_claims"], paper_run.summary["paper_claims"]
-    assert run.complete
-    assert {k: v["status"] for k, v in c.items()} == {k: v["status"] for k, v in c0.items()}
-    for key, value in (("tracking_overshoot", 13.4), ("lateral_deviation", 3.64),
-                       ("controls_within_limits", 0.495), ("tension_difference_bound", 880.0)):
-        assert c[key]["value"] == pytest.approx(value, rel=0.02), key
+    run = _flies_as_the_paper_mission("paper_mission_table4_model.yaml", paper_run, {
+        "tracking_overshoot": 13.4, "lateral_deviation": 3.64, "controls_within_limits": 0.495,
+        "tension_difference_bound": 880.0})
     d, d0 = run.series, paper_run.series
     assert (d["theta1"] - d0["theta1"]).abs().max() > 0.1  # measured 0.27 deg (roll 0.50)
 
@@ -307,13 +315,10 @@ def test_the_dynamic_rotor_example_flies_the_papers_mission(paper_run):
     attitudes' K_D at 20 /s, the paper's mission holds the same claims as the quasi-steady
     plant with Table 3's gains (14 of 15), with the figures of docs/uh60.md 11.7; with Table
     3's gains it stops before the move's middle (test above and docs)."""
-    run = Mission.from_yaml(EX / "paper_mission_dynamic_rotor.yaml").run()
-    c, c0 = run.summary["paper_claims"], paper_run.summary["paper_claims"]
-    assert run.complete
-    assert {k: v["status"] for k, v in c.items()} == {k: v["status"] for k, v in c0.items()}
-    for key, value in (("tracking_overshoot", 13.4), ("lateral_deviation", 3.62), ("attitudes", 6.72),
-                       ("controls_within_limits", 0.494), ("tension_difference_bound", 881.0)):
-        assert c[key]["value"] == pytest.approx(value, rel=0.02), key
+    _flies_as_the_paper_mission("paper_mission_dynamic_rotor.yaml", paper_run, {
+        "tracking_overshoot": 13.4, "lateral_deviation": 3.62, "attitudes": 6.72, "controls_within_limits": 0.494,
+        "tension_difference_bound": 881.0})
+
 
 @pytest.mark.slow
 def test_elastic_cables_example_flies():
