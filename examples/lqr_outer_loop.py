@@ -9,10 +9,10 @@ plant and compared with the paper's controller on the paper's mission.
    theta3/q3, and the load's yaw about its hook, psi4/r4: neutral, and no other state
    depends on them; checked), add the integrals of the xbar, ybar and z4 errors.
 3. control.lqr with Bryson weights (largest wanted excursions below): K (8 x 39).
-4. Fly it on the nonlinear plant: the project's own plant step (twinlift.simulate
+4. Fly it on the nonlinear plant: the project's own plant step (twinlift.flight.simulate
    plant_first_stage and plant_rest: lagged rotor state, the paper's integrator, the
    projection onto the cables) with u = u_SAS(x) - K [L (x - x_ref(t)); xi], x_ref the trim
-   carried along the mission's commands (twinlift.commands), the SAS nonlinear as in the
+   carried along the mission's commands (twinlift.control.commands), the SAS nonlinear as in the
    paper's loop, the controls clipped to the limits.
 5. Fly the paper's controller (Mission.run) on the same mission and compare.
 
@@ -33,7 +33,9 @@ import numpy as np
 
 import twinlift as tl
 import twinlift.examples
-from twinlift import commands, linear, model, signals, simulate
+from twinlift.control import commands
+from twinlift import linear, model, signals
+from twinlift.flight import simulate
 from twinlift.aero.frames import DEG
 
 #: Bryson's rule: the largest excursion wanted for each weighted quantity

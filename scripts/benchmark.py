@@ -121,7 +121,7 @@ def section_paper(args, R):
     import twinlift as tl
     m = tl.Mission.from_yaml(MISSION, shortened(end))
     setup = m.prepare()
-    from twinlift import mission
+    from twinlift.flight import mission
     fused = best(mission.fly(setup).wall_seconds for _ in range(args.repeat * 2))
     steps = best(mission.fly(setup, path="steps").wall_seconds for _ in range(max(1, args.repeat // 2)))
     n = setup.n_steps
@@ -210,7 +210,8 @@ def section_numbers(args, R):
     import numpy as np
 
     import twinlift as tl
-    from twinlift import compiled, mission, simulate
+    from twinlift import compiled
+    from twinlift.flight import mission, simulate
     m = tl.Mission.from_yaml(MISSION, shortened(end))
     setup = m.prepare()
     parts = simulate.step_parts(setup.plant)
@@ -296,7 +297,7 @@ def section_plants(args, R):
     end = 10 if args.quick else 112
     print(f"\n7. The plants of issue 17: {end} s of the paper's mission, flights interleaved in one process")
     import twinlift as tl
-    from twinlift import mission
+    from twinlift.flight import mission
     setups = {k: tl.Mission.from_yaml(MISSION, [*shortened(end), *sets]).prepare()
               for k, sets in plant_variants().items()}
     times = {k: [] for k in setups}

@@ -13,7 +13,7 @@ Prints
     and CasADi's virtual machine called once from Python; the difference between a
     single call and a batched one is the Python-level call overhead.
 The machine is shared: repeat and read ratios rather than absolute numbers. Model:
-twinlift.model.dynamics_function("inelastic") at the hover state of twinlift.configuration
+twinlift.model.dynamics_function("inelastic") at the hover state of twinlift.model.geometry
 with the parameters of twinlift/data/parameters.yaml; compiled through twinlift.compiled
 (its cache: TWINLIFT_CACHE).
 
@@ -37,7 +37,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from twinlift import compiled, configuration, model, params  # noqa: E402
+from twinlift import compiled, model  # noqa: E402
+from twinlift.model import geometry, params  # noqa: E402
 
 
 def best_of(fn, repeat=5, number=1):
@@ -74,7 +75,7 @@ def main(argv=None) -> int:
 
     P = params.defaults()
     p = params.vector(P)
-    x = configuration.hover_state(P)
+    x = geometry.hover_state(P)
     w = np.zeros(24)
     f_vm = model.dynamics_function("inelastic")
     n = 1000

@@ -31,8 +31,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from twinlift import Mission, references, scorecard, signals  # noqa: E402
-from twinlift.results import finite  # noqa: E402
+from twinlift import Mission, signals  # noqa: E402
+from twinlift.analysis import references, scorecard  # noqa: E402
+from twinlift.io.results import finite  # noqa: E402
 from twinlift.examples import path as example  # noqa: E402
 
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
@@ -234,7 +235,7 @@ def weather_figure(runs, path: Path) -> None:
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from twinlift.plots import envelope
+    from twinlift.io.plots import envelope
     cols = [(n, lab) for n, lab in WEATHER if n != "paper"]
     fig = Figure(figsize=(13, 8.5))
     axes = fig.subplots(3, len(cols), sharex="col")

@@ -25,7 +25,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from twinlift import Mission, linear, modes  # noqa: E402
+from twinlift import Mission, linear  # noqa: E402
+from twinlift.linear import modes  # noqa: E402
 from twinlift.examples import path as example  # noqa: E402
 
 DOC = ROOT / "docs" / "modes.md"

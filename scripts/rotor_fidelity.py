@@ -36,12 +36,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from twinlift import config  # noqa: E402
-from twinlift import linearize as lz  # noqa: E402
-from twinlift import references  # noqa: E402
+from twinlift.linear import single as lz  # noqa: E402
+from twinlift.analysis import references  # noqa: E402
 from twinlift.aero import frames as fr  # noqa: E402
 from twinlift.aero import main_rotor, tail_rotor, uh60  # noqa: E402
 from twinlift.errors import TrimError  # noqa: E402
-from twinlift.trim_single import trim_single, trim_wrench  # noqa: E402
+from twinlift.flight.trim_single import trim_single, trim_wrench  # noqa: E402
 from script_out import out_dir  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]

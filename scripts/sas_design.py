@@ -1,12 +1,12 @@
 """SAS gain design for the UH-60A (paper Eq. 44) and the hover eigenvalues with and without it.
 
-Applies the single-axis pole-placement rule (twinlift.sas_gains.design_gains) with the targets
+Applies the single-axis pole-placement rule (twinlift.control.sas_gains.design_gains) with the targets
 of twinlift/data/sas.yaml to the hover linearization of one free UH-60A, compares with the
 gains stored in sas.yaml, and prints in markdown (for docs/sas.md): the on-axis derivatives, the
 gains, the hover eigenvalues without and with the SAS (free helicopter at 16,400 lb, and
 hovering with the 12,300 lb cable load at h = 3.6 ft below the c.g. as a force that stays
 vertical), the sign checks, the authority and the slowest roots at low speed (0, 10, 25 and
-40 kt, same gains). Writes sas_eigenvalues.png (default: docs/figures/). Model: twinlift.linearize
+40 kt, same gains). Writes sas_eigenvalues.png (default: docs/figures/). Model: twinlift.linear.single
 (one UH-60A, twinlift/aero/data/uh60.yaml); cable load (m3 + m4) g / 2 (paper-notes.md), h from
 paper Table 1.
 
@@ -29,9 +29,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from twinlift import linearize as lz  # noqa: E402
-from twinlift import sas_gains  # noqa: E402
-from twinlift.sas import GAIN_NAMES  # noqa: E402
+from twinlift.linear import single as lz  # noqa: E402
+from twinlift.control import sas_gains  # noqa: E402
+from twinlift.control.sas import GAIN_NAMES  # noqa: E402
 from script_out import out_dir  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -146,7 +146,7 @@ def plot(results, path):
         _draw(axes[0, j], op, cl, title, zoom=False)
         _draw(axes[1, j], op, cl, title, zoom=True)
     fig.suptitle("UH-60A hover eigenvalues without (x, grey names) and with (o, black names) the SAS\n"
-                 "rigid body + quasi-steady aerodynamics, twinlift.linearize; heading root at 0", fontsize=10)
+                 "rigid body + quasi-steady aerodynamics, twinlift.linear.single; heading root at 0", fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)
@@ -186,7 +186,7 @@ def main(argv=None):
         print(lz.mode_table(op, "without SAS"), "\n")
         print(lz.mode_table(cl, "with SAS"), "\n")
         print(primary_table(op, cl), "\n")
-        print("sign checks (nonlinear model, twinlift.sas.stick_perturbation):\n")
+        print("sign checks (nonlinear model, twinlift.control.sas.stick_perturbation):\n")
         print(sign_table(lin, gains), "\n")
     print("## Authority\n")
     print("authority (+- in): " + ", ".join(f"{n} {a:g}" for n, a in zip(sas_gains.AUTHORITY_NAMES, authority)), "\n")

@@ -26,7 +26,7 @@ import sys
 
 from twinlift import Mission
 from twinlift.examples import path as example
-from twinlift.scorecard import half_life
+from twinlift.analysis.scorecard import half_life
 
 TABLE3_OFFSET_K_P = 0.25
 GRID = ["0,0", "0.5,0.5", "0,0.5", "0.5,0", "0.8,0.8", "0,0,0.5", "0.5,0.5,0.5"]

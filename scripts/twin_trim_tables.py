@@ -2,10 +2,10 @@
 trim to the helicopter weight and to h, and the paper's settle method against the
 rootfinder.
 
-Trims: twinlift.trim.trim (Eq. 59, two UH-60As of 16,400 lb, parameters of
+Trims: twinlift.flight.trim.trim (Eq. 59, two UH-60As of 16,400 lb, parameters of
 twinlift/data/parameters.yaml, sea level); the paper's Table 2 from twinlift/data/references.yaml.
-The settle method (twinlift.trim.settle) flies the closed loop from the h = 0 trim with the
-hold-loop gains of twinlift.trim.settle_control_vector for up to 1500 s. Prints only;
+The settle method (twinlift.flight.trim.settle) flies the closed loop from the h = 0 trim with the
+hold-loop gains of twinlift.flight.trim.settle_control_vector for up to 1500 s. Prints only;
 writes no files.
 
     .venv/bin/python scripts/twin_trim_tables.py [--no-settle]     (a few seconds)
@@ -28,7 +28,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from twinlift import params, references, system, trim  # noqa: E402
+from twinlift.model import params, system
+from twinlift.analysis import references
+from twinlift.flight import trim  # noqa: E402
 
 RHO = 0.0023769   # slug/ft^3, sea level (the mission files' system.air_density_slug_ft3)
 G = 32.174        # ft/s^2 (parameters.yaml g)

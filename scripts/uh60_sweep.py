@@ -3,7 +3,7 @@
 Writes uh60_trim_sweep.png and uh60_power.png (default: docs/figures/) and prints, in markdown,
 the validation summary of docs/uh60.md (hover check and compact sweep), the Table 4 comparison (also
 with the alternative vf_k_tr = 1, tail-rotor wash on the fin), the trim internals and the paper's
-Table 2 (hover with the cable load) comparison. Model: twinlift.trim_single (one UH-60A,
+Table 2 (hover with the cable load) comparison. Model: twinlift.flight.trim_single (one UH-60A,
 twinlift/aero/data/uh60.yaml, 16,400 lb, sea level).
 
     .venv/bin/python scripts/uh60_sweep.py [--set name=value ...] [--out DIR]     (a few seconds)
@@ -13,7 +13,7 @@ twinlift/aero/data/uh60.yaml, 16,400 lb, sea level).
 writes the figures into --out (default: a new temporary folder), never into docs/.
 
 Table 4 (16,400 lb, GenHel trim as transcribed by coasho/DecisionDRLTest aircraft/uh60/uh60.toml
-[targets]) and the paper's Table 2 come from twinlift/data/references.yaml (twinlift.references,
+[targets]) and the paper's Table 2 come from twinlift/data/references.yaml (twinlift.analysis.references,
 sources there). Sticks are in TM senses: longitudinal + aft. The model's sticks include the
 steady pitch bias actuator (TM-85890 Fig. 11); "no PBA" columns are without it.
 """
@@ -29,10 +29,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from twinlift import references  # noqa: E402
+from twinlift.analysis import references  # noqa: E402
 from twinlift.aero import uh60  # noqa: E402
 from twinlift.cli.trim import parse_sets  # noqa: E402
-from twinlift.trim_single import trim_single, trim_wrench  # noqa: E402
+from twinlift.flight.trim_single import trim_single, trim_wrench  # noqa: E402
 from script_out import out_dir  # noqa: E402
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"

@@ -8,7 +8,7 @@ Writes docs/figures/view_paper_mission.png (the paper's mission, examples/paper_
 at t = 50 s, mid-move) and docs/figures/view_failed_run.png (the paper's mission with
 mission.failure.max_attitude_deg = 6, which stops at about 69 s; at 3 deg, the value the issue
 names, it stops at t = 0 and the replay is one frame), and prints the page's size, frames and
-load time. Runs: twinlift.Mission.run, saved without figures; pages: twinlift.view
+load time. Runs: twinlift.Mission.run, saved without figures; pages: twinlift.io.view
 (from_folder, write_html), kept in a temporary folder. --out DIR puts the screenshots there.
 
 --quick flies the paper's mission cut to its 6-s lift (8 s in all, as .ci/run's
@@ -46,7 +46,7 @@ def fly(overrides, folder: Path) -> Path:
 
 
 def page_of(folder: Path, html: Path) -> dict:
-    from twinlift import view
+    from twinlift.io import view
     data = view.from_folder(folder)
     view.write_html(data, html)
     return data

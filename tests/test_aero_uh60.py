@@ -784,7 +784,7 @@ def test_kappa_in_the_power_only_adds_kappa_minus_one_times_T_vi():
 def test_hover_figure_of_merit():
     """Hover power against momentum theory: ideal induced power T sqrt(T/(2 rho A)) over the shaft power;
     0.74 for the ideal uniform-inflow rotor, lower by about (kappa - 1) P_i / P with kappa."""
-    from twinlift.trim_single import trim_single
+    from twinlift.flight.trim_single import trim_single
     area = math.pi * P["mr_radius"] ** 2
     fm = {}
     for k in (1.0, 1.15):
@@ -872,7 +872,7 @@ def test_fin_blockage_of_the_tail_rotor_thrust(v_kt, factor):
 
 
 def test_options_with_symbolic_parameters_and_in_a_trim():
-    from twinlift.trim_single import trim_single
+    from twinlift.flight.trim_single import trim_single
     Po = uh60.load_params(NEW_OPTIONS)
     vb, om, u = [40.0, 3.0, 2.0], [0.1, -0.05, 0.02], [20 * DEG, -1 * DEG, 2 * DEG, 15 * DEG]
     z = uh60.rotor_state(vb, om, u, Po, RHO)

@@ -1,4 +1,4 @@
-"""Tests of twinlift.atmosphere (steady wind and shear, Dryden turbulence, 1-cosine gusts).
+"""Tests of twinlift.air.atmosphere (steady wind and shear, Dryden turbulence, 1-cosine gusts).
 
 Each test compares the module with something computed independently of it: closed forms written
 out here, the tables of the reference note (/work/shared/reference/atmosphere-and-envelope.md,
@@ -17,7 +17,7 @@ from scipy.integrate import quad, quad_vec
 from scipy.linalg import expm, solve_discrete_lyapunov
 from scipy.signal import welch
 
-from twinlift import atmosphere as at
+from twinlift.air import atmosphere as at
 
 KT = 1852.0 / 1097.28  # ft/s per knot: 1 kt = 1852 m/h, 1 ft = 0.3048 m, 0.3048 * 3600 = 1097.28
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from twinlift import params
+from twinlift.model import params
 from twinlift.cli import sim
 
 ROOT = Path(__file__).resolve().parents[1]

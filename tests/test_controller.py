@@ -5,7 +5,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from twinlift import commands, controller, mission, model, params, signals, simulate, system, trim
+from twinlift.control import commands, feedback
+from twinlift.flight import mission, simulate, trim
+from twinlift import model, signals
+from twinlift.model import params, system
 from twinlift.aero import uh60
 
 RHO = 0.0023769
@@ -118,19 +121,19 @@ def test_least_squares_is_eq57(setup):
     rng = np.random.default_rng(0)
     D = rng.normal(size=(14, 8))
     rhs = rng.normal(size=14)
-    u = np.array(controller.least_squares(ca.DM(D), ca.DM(rhs))).ravel()
+    u = np.array(feedback.least_squares(ca.DM(D), ca.DM(rhs))).ravel()
     # the damping (1e-9 of the mean eigenvalue of D^T D) moves the answer by ~1e-7 here
     np.testing.assert_allclose(u, np.linalg.solve(D.T @ D, D.T @ rhs), rtol=1e-6)
     np.testing.assert_allclose(u, np.linalg.lstsq(D, rhs, rcond=None)[0], rtol=1e-6)
     # rank-deficient D: a finite, minimum-norm-like answer instead of a failure
     D[:, 7] = D[:, 6]
-    u = np.array(controller.least_squares(ca.DM(D), ca.DM(rhs))).ravel()
+    u = np.array(feedback.least_squares(ca.DM(D), ca.DM(rhs))).ravel()
     assert np.all(np.isfinite(u))
     np.testing.assert_allclose(u, np.linalg.pinv(D) @ rhs, rtol=1e-4, atol=1e-6)
     # weights: a zero weight drops an output
     w = np.ones(14)
     w[3] = 0
-    uw = np.array(controller.least_squares(ca.DM(D[:, :7]), ca.DM(rhs), ca.DM(w))).ravel()
+    uw = np.array(feedback.least_squares(ca.DM(D[:, :7]), ca.DM(rhs), ca.DM(w))).ravel()
     keep = np.arange(14) != 3
     np.testing.assert_allclose(uw, np.linalg.lstsq(D[keep, :7], rhs[keep], rcond=None)[0], rtol=1e-6)
 

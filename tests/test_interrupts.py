@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from twinlift import mission, results
+from twinlift.flight import mission
+from twinlift.io import results
 from twinlift.errors import Interrupted
 from twinlift.cli import sim
 
@@ -174,7 +175,7 @@ def test_existing_results_need_overwrite(tmp_path, monkeypatch, capsys):
 def test_signal_after_the_flight_is_reported(tmp_path, monkeypatch, capsys):
     """SIGTERM (a real signal, in-process) while the finished results are being written:
     the files are completed, the run says so in one line and exits 143, not 0."""
-    from twinlift import outdir
+    from twinlift.io import outdir
     commit = outdir.OutputFolder.commit
 
     def commit_after_a_signal(self, *a, **k):

@@ -1,4 +1,4 @@
-"""Twin-lift linearization (twinlift.linear) and modes (twinlift.modes), docs/modes.md.
+"""Twin-lift linearization (twinlift.linear) and modes (twinlift.linear.modes), docs/modes.md.
 
 Fast tier (about 40 s): the reduced model's size and basis independence, the linear model
 against the nonlinear continuous closed loop (RK4 with projection) for the three loops,
@@ -204,7 +204,7 @@ def step_lin(setup):
 
 def _fly_step(setup, x0, K_=K):
     from twinlift import signals
-    from twinlift import simulate
+    from twinlift.flight import simulate
     s0 = simulate.carried_state(setup.plant, x0, setup.trim.u, setup.a, setup.rho)
     from twinlift import linear
     cmd = linear.operating_point(setup).cmd
@@ -255,7 +255,7 @@ def test_step_and_continuous_roots_agree_but_for_the_lag(step_lin, lins):
 # ------------------------------------------------------------------------------ modes
 
 def test_mode_coordinates_span_the_configuration(lins):
-    from twinlift import modes
+    from twinlift.linear import modes
     lin = lins["bare"]
     W = modes.coordinate_matrix(lin.x0)
     assert W.shape == (20, 24)
@@ -263,7 +263,7 @@ def test_mode_coordinates_span_the_configuration(lins):
 
 
 def test_mode_names_from_synthetic_shapes():
-    from twinlift import modes
+    from twinlift.linear import modes
     keys = list(modes.COORDINATES)
 
     def c(**kw):
@@ -283,7 +283,7 @@ def test_mode_names_from_synthetic_shapes():
 
 def test_hover_mode_names(lins):
     """The modes of the paper's hover that docs/modes.md discusses, found by name."""
-    from twinlift import modes
+    from twinlift.linear import modes
     bare, sas, outer = (modes.modes(lins[k]) for k in ("bare", "sas", "outer"))
     drift = modes.find(bare, "drift-apart divergence")
     assert 0.3 < drift.eig.real < 0.5 and drift.t_double < 3
@@ -304,7 +304,7 @@ def test_hover_mode_names(lins):
 def test_slow_load_swing_is_a_lightly_damped_closed_loop_mode(lins):
     """The paper's closed loop: the load's slow swing (period about 14 s, half-life 20-70 s
     after a 100-ft move, scripts/swing_damping.py) is a lightly damped mode."""
-    from twinlift import modes
+    from twinlift.linear import modes
     ml = modes.modes(lins["outer"])
     swing = modes.slowest_oscillation(ml, "load pendulum", max_zeta=0.1)
     assert 12 < swing.period < 20 and 20 < swing.t_half < 100 and swing.zeta < 0.05
@@ -315,7 +315,7 @@ def test_slow_load_swing_is_a_lightly_damped_closed_loop_mode(lins):
 def test_docs_modes_tables_are_current(lins):
     """docs/modes.md quotes the tables the code gives (scripts/modes_figure.py --write-docs)."""
     import sys
-    from twinlift import modes
+    from twinlift.linear import modes
     sys.path.insert(0, str(ROOT / "scripts"))
     import modes_figure
     new = modes_figure.blocks(lins, {lp: modes.modes(lin) for lp, lin in lins.items()})
@@ -345,7 +345,8 @@ def _doc_tables():
 
 
 def test_single_helicopter_hover_modes_still_match_docs_sas():
-    from twinlift import linearize as lz, sas_gains
+    from twinlift.linear import single as lz
+    from twinlift.control import sas_gains
     docs = _doc_tables()
     assert set(docs) == {("6.1", "without"), ("6.1", "with"), ("6.2", "without"), ("6.2", "with")}
     gains, _ = sas_gains.load_sas()
@@ -406,7 +407,8 @@ def test_the_dynamic_rotor_linear_model_has_the_rotor_roots_of_the_formulas(dyna
     (docs/uh60.md 11.7): the tip-path plane -1/tau_f twice, tau_f = 2/(D Omega); the cyclic
     inflow -Omega lambda_0/M22 twice; the uniform inflow -Omega (4 lambda_0 + a sigma/4)/M11
     (dC_T/dlambda = -a sigma/4 of the blade element) within 1 %."""
-    from twinlift import linear, signals, system
+    from twinlift import linear, signals
+    from twinlift.model import system
     from twinlift.aero import uh60
     m, op, lins = dynamic
     nx, nr = signals.NX, signals.NR
@@ -437,7 +439,7 @@ def test_the_dynamic_rotor_continuous_loop_has_the_steps_unstable_pitch_pair(dyn
     (+0.54 and +0.51 /s at 2.85 rad/s; tests/test_mission.py): here +0.52 and +0.50 /s at
     2.88 rad/s, named as the helicopters' pitch with the rotor flapping; the quasi-steady
     plant's continuous loop has none (test_hover_mode_names)."""
-    from twinlift import modes
+    from twinlift.linear import modes
     _, _, lins = dynamic
     ml = modes.modes(lins["outer"])
     bad = [md for md in ml if md.eig.real > 0.05]
@@ -456,10 +458,11 @@ def test_a_faster_pitch_rate_loop_makes_the_paper_controller_fly_the_dynamic_rot
     gains with the pitch attitudes' K_D at 20 /s instead of 4 /s. The continuous outer loop
     against the dynamic rotor at hover then has no root above +0.005 /s; at 16 /s the pitch
     pair is still unstable (measured +0.07 /s). The example's gains are Table 3's elsewhere."""
-    from twinlift import Mission, config, controller, linear
+    from twinlift import Mission, config, linear
+    from twinlift.control import feedback
     example = EX / "paper_mission_dynamic_rotor.yaml"
     KD = list(config.load(example).mission.gains.K_D)
-    changed = [k for k in range(len(KD)) if KD[k] != controller.TABLE3["K_D"][k]]
+    changed = [k for k in range(len(KD)) if KD[k] != feedback.TABLE3["K_D"][k]]
     assert changed == [9, 12] and KD[9] == KD[12] == 20.0  # theta1, theta2
     worst = {}
     for kd in (16.0, 20.0):
@@ -474,7 +477,8 @@ def test_the_controller_holds_the_dynamic_rotors_forward_flight_trim():
     limit (the steady inflow gradient, like its trim): at a 20-kt trim the law gives the
     trim's control back (the outer loop's linearization needs it), where the uniform-inflow
     design model of the mission's data would not."""
-    from twinlift import Mission, linear, simulate
+    from twinlift import Mission, linear
+    from twinlift.flight import simulate
     m = Mission.from_yaml(EX / "paper_mission.yaml", ["system.rotor_model=dynamic", "trim.airspeed_kt=20"])
     op = linear.operating_point(m)
     args = (op.x0, op.u0, np.zeros(14), op.cmd, op.air_controller, op.pc, op.a, op.rho, op.ctrl)
@@ -491,7 +495,8 @@ def test_the_nonlinear_loop_check_refuses_the_dynamic_rotor(dynamic):
 
 @pytest.mark.slow
 def test_elastic_cables_keep_all_48_states():
-    from twinlift import Mission, linear, modes
+    from twinlift import Mission, linear
+    from twinlift.linear import modes
     m = Mission.from_yaml(EX / "elastic_cables.yaml")
     op = linear.operating_point(m)
     lin = linear.linearize(m, "sas", op=op)
@@ -514,7 +519,7 @@ def test_swing_half_life_on_the_nonlinear_plant_brackets_the_mode(lins):
     """Fly the 100-ft move of scripts/swing_damping.py (paper's controller) and measure the
     swing's half-life: it lies in the 20-100 s band of the linear mode (57 s)."""
     from twinlift import Mission
-    from twinlift.scorecard import half_life
+    from twinlift.analysis.scorecard import half_life
     m = Mission.from_yaml(EX / "paper_mission.yaml", [
         "mission.end_time_s=120", "output.figures=false", "mission.heading={policy: blended}",
         "mission.segments=[{channel: height, start_s: 0, duration_s: 6, target_ft: 25}, "

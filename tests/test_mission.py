@@ -11,7 +11,9 @@ import pandas as pd
 import pytest
 
 from conftest import BIN, EX
-from twinlift import ConfigError, Mission, TrimError, mission, results, simulate
+from twinlift import ConfigError, Mission, TrimError
+from twinlift.flight import mission, simulate
+from twinlift.io import results
 from twinlift.cli import sim
 from twinlift.cli import trim as trim_cli
 
@@ -356,7 +358,7 @@ def test_console_scripts_have_versions():
 def test_figure_envelope_keeps_each_buckets_first_last_min_and_max(n, kind):
     """plots.envelope (vectorized) against its definition written as a loop over the buckets:
     the first, the first minimum, the first maximum and the last sample of each, in time order."""
-    from twinlift import plots
+    from twinlift.io import plots
     rng = np.random.default_rng(3)
     t = np.arange(n) * 0.0125
     y = {"noise": rng.standard_normal(n), "ties": np.round(rng.standard_normal(n), 1), "sine": np.sin(t),
@@ -391,7 +393,8 @@ def test_the_dynamic_rotor_plant_starts_at_rest_in_the_trim():
         for c in ("phi1", "theta1", "phi2", "theta2", "x4", "y4", "z4"):
             k = cols.index(c)
             assert np.abs(flight.data[:, k] - flight.data[0, k]).max() < 1e-9, (rm, c)
-    from twinlift import signals, system
+    from twinlift import signals
+    from twinlift.model import system
     s0 = simulate.carried_state(setup.plant, setup.trim.x, setup.trim.u, setup.a, setup.rho)
     assert not np.any(s0[signals.CARRIED.slice("r")])
     dyn = system.Plant.of("inelastic", setup.a, "dynamic")

@@ -8,7 +8,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from twinlift import compiled, configuration, integrators, model, params
+from twinlift import compiled, model
+from twinlift.model import geometry, params
+from twinlift.flight import integrators
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +26,7 @@ def hover_wrench(P, T=None):
     """Vertical forces that hold each helicopter's weight plus its cable tension."""
     g = P["g"]
     if T is None:
-        T = configuration.static_tensions(P)
+        T = geometry.static_tensions(P)
     w = np.zeros(24)
     w[2] = -(P["m1"] * g + T[0])
     w[8] = -(P["m2"] * g + T[1])
@@ -56,7 +58,7 @@ def disturbed(P, kick, rate=0.01, seed=7):
     Rates stay small because the Euler angles (z-y-x, z-x-y) are singular at 90 deg of
     pitch (bar: roll); a tumbling body would leave the representation, not the physics.
     """
-    x = configuration.hover_state(P)
+    x = geometry.hover_state(P)
     rng = np.random.default_rng(seed)
     x[24:] += rng.standard_normal(24) * np.tile([0.5, 0.5, 0.5, rate, rate, rate], 4)
     x[42:44] += (kick, 0.7 * kick)
@@ -65,7 +67,7 @@ def disturbed(P, kick, rate=0.01, seed=7):
 
 def test_static_hover_zero_accelerations_and_tensions(P):
     """Eq. 59 with the helicopter weights held by vertical forces: at rest, paper tensions."""
-    x = configuration.hover_state(P)
+    x = geometry.hover_state(P)
     xdot, T = model.multibody(x, hover_wrench(P), P)
     assert np.abs(xdot).max() < 1e-9
     # independent statics of the paper's numbers: 12,300 lb and 16,710 lb
@@ -79,11 +81,11 @@ def test_static_hover_zero_accelerations_and_tensions(P):
 
 def test_static_hover_elastic(P):
     """Elastic cables stretched by T/k at the same configuration are also at rest."""
-    T = configuration.static_tensions(P)
+    T = geometry.static_tensions(P)
     Q = dict(P)
     for i in range(4):
         Q[f"l{i + 1}"] = P[f"l{i + 1}"] - T[i] / P[f"k{i + 1}"]
-    x = configuration.hover_state(P)  # geometry with the stretched lengths
+    x = geometry.hover_state(P)  # geometry with the stretched lengths
     xdot, Te = model.multibody(x, hover_wrench(P), Q, cables="elastic")
     assert np.abs(xdot).max() < 1e-8
     np.testing.assert_allclose(Te, T, rtol=1e-9)
@@ -91,7 +93,7 @@ def test_static_hover_elastic(P):
 
 def test_hover_with_attitudes_is_consistent(P):
     """The configuration builder honours the cable lengths for any helicopter attitude."""
-    x = configuration.hover_state(P, attitudes=((0.05, -0.08), (-0.1, 0.2)))
+    x = geometry.hover_state(P, attitudes=((0.05, -0.08), (-0.1, 0.2)))
     assert np.abs(model.length_error(x, P)).max() < 1e-12
     pts = model.points(x, P)
     # c1 and c2 vertical: attachment points straight above the bar ends
@@ -106,7 +108,7 @@ def test_second_formulation_lagrange_multipliers(P):
     Q = dict(P, k1=0.0, k2=0.0, k3=0.0, k4=0.0)
     p = pvec(Q, "elastic")
     for _ in range(3):
-        x = configuration.hover_state(P, attitudes=((0.05, 0.1), (-0.04, 0.07)))
+        x = geometry.hover_state(P, attitudes=((0.05, 0.1), (-0.04, 0.07)))
         x[:24] += 0.0  # exact geometry
         x[24:] = rng.standard_normal(24) * np.tile([3, 3, 3, 0.2, 0.2, 0.2], 4)
         x = model.project(x, P)
@@ -225,7 +227,7 @@ def test_stiff_elastic_cables_reproduce_inelastic_motion(P):
     for k in (1e6, 1e7):
         Q = dict(P, k1=k, k2=k, k3=k, k4=k)
         # start from the same geometry with each cable stretched by its static T/k
-        T = configuration.static_tensions(P)
+        T = geometry.static_tensions(P)
         for i in range(4):
             Q[f"l{i + 1}"] = P[f"l{i + 1}"] - T[i] / k
         Xe = fly(x0, w, pvec(Q, "elastic"), 2e-4, 5 * n, cables="elastic")[:, 4::5]

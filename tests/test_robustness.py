@@ -26,7 +26,8 @@ import numpy as np
 import pytest
 
 from conftest import BIN, EX
-from twinlift import compiled, model, params
+from twinlift import compiled, model
+from twinlift.model import params
 from twinlift.errors import ConfigError
 
 SHORT = "mission:\n  end_time_s: 1\noutput:\n  figures: false\n"
@@ -277,7 +278,7 @@ def test_5_a_truncated_step_library_is_rebuilt_by_the_cli(tmp_path):
 @pytest.mark.parametrize("item", ["m4=1e-300", "h1=1e300", "system.parameters.Ixx1=1e-300", "rho=1e-300"])
 def test_6_absurd_parameters_are_refused_before_the_trim(tmp_path, item):
     # each of these "trimmed (residual nan)" and printed bare NaN as --json: now refused at
-    # validation (the parameters' plausible ranges, twinlift.params.RANGES), exit 2
+    # validation (the parameters' plausible ranges, twinlift.model.params.RANGES), exit 2
     (tmp_path / "m.yaml").write_text(SHORT)
     r = subprocess.run([str(BIN / "twinlift-trim"), "m.yaml", "--json", "--set", item], cwd=tmp_path,
                        capture_output=True, text=True, timeout=120)
@@ -286,7 +287,9 @@ def test_6_absurd_parameters_are_refused_before_the_trim(tmp_path, item):
 
 
 def test_6_a_non_finite_trim_is_a_trim_error_and_json_is_strict():
-    from twinlift import results, system, trim
+    from twinlift.io import results
+    from twinlift.model import system
+    from twinlift.flight import trim
     from twinlift.errors import TrimError
     with pytest.raises(TrimError, match="not finite") as err:  # below the validated range
         trim.trim(system.Plant(), params.defaults(), 1e-300)
@@ -296,7 +299,7 @@ def test_6_a_non_finite_trim_is_a_trim_error_and_json_is_strict():
 
 
 def test_6_a_trim_that_needs_a_slack_cable_is_refused():
-    from twinlift import trim
+    from twinlift.flight import trim
     from twinlift.errors import TrimError
     with pytest.raises(TrimError, match="slack cable: T3 = -5"):
         trim._check_tensions(np.array([12000.0, 12000.0, -5.0, 16000.0]))
@@ -400,7 +403,7 @@ def test_9_a_folder_in_the_way_of_a_result_file(old_results):
 
 
 def test_9_a_failed_figure_keeps_the_finished_csv(tmp_path, monkeypatch, capsys):
-    from twinlift import plots
+    from twinlift.io import plots
     from twinlift.cli import sim as sim_cli
     from twinlift.errors import OutputError
 

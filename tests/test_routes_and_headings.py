@@ -13,7 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from twinlift import Mission, routes
+from twinlift import Mission
+from twinlift.control import routes
 from twinlift.aero.frames import KT
 from twinlift.config import schema
 

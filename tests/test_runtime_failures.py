@@ -1,4 +1,4 @@
-"""Run-time failures (twinlift.mission._check) and trim failures, forced on purpose.
+"""Run-time failures (twinlift.flight.mission._check) and trim failures, forced on purpose.
 
 A run that leaves the conditions the model is valid for stops at the first offending step
 with exit status 4 and one line naming the time and the cause; timeseries.csv (up to and
@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from twinlift import results
+from twinlift.io import results
 from twinlift.cli import sim
 
 BIN = Path(sys.executable).parent
@@ -150,7 +150,8 @@ def test_non_finite_state(tmp_path):
     """A load with (almost) no roll inertia blows the closed loop up within a few steps. The
     value lies outside the parameters' validated range, so it is put into the prepared
     set-up directly: the run-time check must still catch what validation cannot foresee."""
-    from twinlift import mission, signals
+    from twinlift.flight import mission
+    from twinlift import signals
     setup = _prepared(HOLD, tmp_path)
     setup.p[signals.PARAMS.index("Ixx4")] = 1e-30
     flight = mission.fly(setup)
@@ -164,7 +165,8 @@ def test_non_finite_state(tmp_path):
 
 def test_non_finite_D_of_the_controller_model(tmp_path):
     """A controller model with a weightless helicopter: D is not finite (used to crash in the SVD)."""
-    from twinlift import mission, signals
+    from twinlift.flight import mission
+    from twinlift import signals
     setup = _prepared(HOLD, tmp_path)
     setup.pc[signals.PARAMS.index("m1")] = 1e-308
     flight = mission.fly(setup)
@@ -226,7 +228,8 @@ def test_trim_failure_reports_and_writes_nothing(tmp_path, monkeypatch, capsys):
 def test_unconverged_trim_reports_each_residual():
     """A trim that does not converge (air 1e-9 slug/ft^3: no lift at any pitch) names the
     residual of each of its twelve equations."""
-    from twinlift import params, system, trim
+    from twinlift.model import params, system
+    from twinlift.flight import trim
     from twinlift.errors import TrimError
     with pytest.raises(TrimError) as err:
         trim.trim(system.Plant(), params.defaults(), 1e-9)

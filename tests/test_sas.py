@@ -1,11 +1,11 @@
-"""Tests of the hover linearization (twinlift.linearize) and the SAS gains (twinlift.sas_gains).
+"""Tests of the hover linearization (twinlift.linear.single) and the SAS gains (twinlift.control.sas_gains).
 
-Independent references: the trim of twinlift.trim_single (its own residual code) must be an
+Independent references: the trim of twinlift.flight.trim_single (its own residual code) must be an
 equilibrium of the 6-DOF equations; gravity, kinematics and the cable-load pendulum terms of
 ``A`` have closed forms; the heave damping is compared with blade-element/momentum theory
 (Padfield, Helicopter Flight Dynamics, hover Z_w = -rho A Omega R 2 a s lambda / (16 lambda + a s));
 the Jacobians with central finite differences of the nonlinear model; the SAS signs with the
-nonlinear aerodynamic wrench of twinlift.aero.uh60 through twinlift.sas.stick_perturbation.
+nonlinear aerodynamic wrench of twinlift.aero.uh60 through twinlift.control.sas.stick_perturbation.
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from twinlift import linearize as lz
-from twinlift import sas, sas_gains
+from twinlift.linear import single as lz
+from twinlift.control import sas, sas_gains
 from twinlift.aero import uh60
 
 P = uh60.load_params()

@@ -13,7 +13,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from twinlift import results, scorecard
+from twinlift.io import results
+from twinlift.analysis import scorecard
 
 HOLDS, FAILS, NOT_REACHED = scorecard.HOLDS, scorecard.FAILS, scorecard.NOT_REACHED
 
@@ -129,7 +130,7 @@ def test_the_text_of_an_incomplete_run_says_not_reached(paper_run):
 @pytest.mark.parametrize("lam", [0.02, 0.1])
 def test_half_life_of_a_damped_oscillation_is_ln2_over_the_decay_rate(lam):
     """Analytic: e = A exp(-lam t) cos(w t) halves every ln 2 / lam (from its peaks)."""
-    from twinlift.scorecard import half_life
+    from twinlift.analysis.scorecard import half_life
     t = np.arange(0.0, 120.0, 0.0125)
     e = 2.0 * np.exp(-lam * t) * np.cos(0.45 * t)
     assert half_life(t, e, 0.0) == pytest.approx(np.log(2) / lam, rel=0.01)
@@ -138,7 +139,7 @@ def test_half_life_of_a_damped_oscillation_is_ln2_over_the_decay_rate(lam):
 def test_half_life_without_oscillation_growth_and_no_swing():
     """A swing that dies out without oscillating: the time to fall below half of its
     largest value (exactly ln 2 / lam for exp(-lam t)); growth: inf; under 0.05 ft: nan."""
-    from twinlift.scorecard import half_life
+    from twinlift.analysis.scorecard import half_life
     t = np.arange(0.0, 60.0, 0.0125)
     assert half_life(t, np.exp(-0.2 * t), 0.0) == pytest.approx(np.log(2) / 0.2, abs=0.0125)
     assert half_life(t, 0.1 * np.exp(0.05 * t) * np.cos(t), 0.0) == float("inf")

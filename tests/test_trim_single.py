@@ -1,4 +1,4 @@
-"""Tests of the single-helicopter trim (twinlift.trim_single) and the twinlift-trim CLI.
+"""Tests of the single-helicopter trim (twinlift.flight.trim_single) and the twinlift-trim CLI.
 
 References: NASA TM-85890 Table 4 (level-flight trim at 16,400 lb, as transcribed in
 coasho/DecisionDRLTest aircraft/uh60/uh60.toml [targets]; converted here to TM senses, longitudinal
@@ -13,10 +13,10 @@ import math
 import numpy as np
 import pytest
 
-from twinlift import references
+from twinlift.analysis import references
 from twinlift.aero import uh60
 from twinlift.cli import trim as cli
-from twinlift.trim_single import EQUATIONS, TrimError, trim_single, trim_wrench
+from twinlift.flight.trim_single import EQUATIONS, TrimError, trim_single, trim_wrench
 
 P = uh60.load_params()
 

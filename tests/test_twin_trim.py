@@ -8,7 +8,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from twinlift import configuration, params, references, system, trim
+from twinlift import model
+from twinlift.model import geometry, params, system
+from twinlift.analysis import references
+from twinlift.flight import trim
 from twinlift.cli import trim as trim_cli
 
 RHO = 0.0023769
@@ -50,11 +53,11 @@ def test_trim_statics_and_residual(trims, P, h):
     # the paper's statics: T1 = T2 = 12,300 lb, T3 = T4 = 16,710 lb
     np.testing.assert_allclose(t.T, [12300, 12300, 16710, 16710], rtol=1e-3)
     # and exactly the statics of the hanging bar and load
-    np.testing.assert_allclose(t.T, configuration.static_tensions(P), rtol=1e-10)
+    np.testing.assert_allclose(t.T, geometry.static_tensions(P), rtol=1e-10)
     assert t.residual < 1e-9        # every one of the 48 state derivatives
     assert t.residual_equations < 1e-9
     # Eq. 59 holds: cables c1, c2 vertical, load at the origin, headings zero
-    pts = np.array(configuration.model.points(t.x, dict(P, h1=h, h2=h)))
+    pts = np.array(model.points(t.x, dict(P, h1=h, h2=h)))
     np.testing.assert_allclose(pts[:2, 0], pts[:2, 2], atol=1e-9)
     np.testing.assert_allclose(pts[:2, 1], pts[:2, 3], atol=1e-9)
     np.testing.assert_allclose(t.x[18:21], 0.0, atol=1e-12)
@@ -67,7 +70,7 @@ def test_elastic_trim_hangs_at_rest(P):
     t = trim.trim(system.Plant(cables="elastic"), P, RHO)
     assert t.residual < 1e-8
     geo = trim.loaded_lengths(P, "elastic")
-    np.testing.assert_allclose(t.T, configuration.static_tensions(geo), rtol=1e-9)
+    np.testing.assert_allclose(t.T, geometry.static_tensions(geo), rtol=1e-9)
 
 
 def test_moving_the_attachment_point_moves_the_trim_like_the_paper(trims):

@@ -1,4 +1,4 @@
-"""The replay page (twinlift.view, twinlift-view; docs/view.md).
+"""The replay page (twinlift.io.view, twinlift-view; docs/view.md).
 
 Without a browser: the geometry in the page's embedded data agrees with the model
 (twinlift.model.points), heights are up, frames and file size, the failed-run banner data,
@@ -25,7 +25,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from twinlift import config, model, results, signals, view
+import twinlift
+from twinlift import config, model, signals
+from twinlift.io import results, view
 from twinlift.cli import view as cli
 
 EX = Path(__file__).resolve().parents[1] / "examples"
@@ -126,7 +128,7 @@ def test_cable_ends_in_the_page_are_the_models_points(paper_folder, paper_data, 
 def test_geometry_of_arbitrary_states_matches_the_model():
     """frame_geometry (the page's kinematics: Euler zyx, the bar's zxy) = model.points for
     states far from the trim (angles up to 40 deg on every body)."""
-    from twinlift import params
+    from twinlift.model import params
     P = params.defaults()
     rng = np.random.default_rng(7)
     for _ in range(20):
@@ -181,7 +183,7 @@ def test_frames_and_file_size(paper_folder, paper_page, paper_data):
     size = paper_page.stat().st_size
     assert size < 5e6, f"{size / 1e6:.2f} MB"
     html = paper_page.read_text()
-    assert "three.js authors" in (Path(view.__file__).parent / "data" / "three.LICENSE.txt").read_text().lower()
+    assert "three.js authors" in (Path(twinlift.__file__).parent / "data" / "three.LICENSE.txt").read_text().lower()
     assert f'const t="{view.THREE_VERSION.split(".")[1]}"' in html  # the bundled three.js r169 module
     assert not re.search(r"""(src|href|url)\s*[=(]\s*["']?(https?:)?//""", html.replace(
         view._resource_text(view.THREE_FILE), "")), "the page names a network resource"

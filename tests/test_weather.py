@@ -10,9 +10,12 @@ import numpy as np
 import pytest
 
 from conftest import EX
-from twinlift import Mission, atmosphere, compiled, signals, system, trim
+from twinlift import Mission, compiled, signals
+from twinlift.air import atmosphere
+from twinlift.model import system
+from twinlift.flight import trim
 from twinlift.aero.frames import KT
-from twinlift.trim_single import trim_single
+from twinlift.flight.trim_single import trim_single
 
 HOVER = ["mission.segments=[]"]
 ANGLES = ("phi_deg", "theta_deg", "theta0_deg", "A1s_deg", "B1s_deg", "theta0TR_deg")
@@ -70,7 +73,7 @@ def test_trim_in_a_15_kt_crosswind(wind_trims):
 def test_the_steady_trim_in_still_air_is_the_eq59_trim():
     """Two formulations: the steady-flight solver (free cable angles, parallel cables) at
     zero wind and speed must land on the paper's Eq. 59 trim."""
-    from twinlift import params
+    from twinlift.model import params
     plant, P = system.Plant(), params.defaults()
     base = trim.trim(plant, P, 0.0023769)
     steady = trim._trim_steady(plant, P, 0.0023769, (0.0, 0.0, 0.0), -math.pi / 4, None, system.aero_vector(),
@@ -221,7 +224,7 @@ def test_a_model_option_is_in_the_plants_key_a_coefficient_is_not():
 def test_a_flight_refuses_data_with_other_model_options_than_its_compiled_plant():
     """The compiled step ignores the option entries of its data vectors: a setup whose data
     disagree with its plant would fly other equations than it says, so fly() refuses it."""
-    from twinlift import mission as mission_mod
+    from twinlift.flight import mission as mission_mod
     setup = Mission.from_yaml(EX / "paper_mission.yaml", [*HOVER, "mission.end_time_s=1"]).prepare()
     setup.a = _option(setup.a, "tail_wake_model", 1.0)
     with pytest.raises(ValueError, match="tail_wake_model = 1 .the plant's: 0."):

@@ -19,10 +19,9 @@ Units inside the package are the paper's: ft, slug, s, lb, rad; z points down. D
 knots and height-up appear only at the user's edge (mission files, CLI output, CSV, plots).
 """
 
-__version__ = "0.2.0"
-
-from .errors import (ConfigError, InstallationError, Interrupted, OutputError, RunFailure, TrimError,  # noqa: E402
+from .errors import (ConfigError, InstallationError, Interrupted, OutputError, RunFailure, TrimError,
                      TwinliftError, UnknownNameError)
+from .version import __version__
 
 
 def __getattr__(name):
@@ -30,10 +29,10 @@ def __getattr__(name):
     # tools, which import it first) stays light and a broken installation is reported by
     # the tools as one line (exit 6) instead of a traceback at import
     if name == "Mission":
-        from .mission import Mission
+        from .flight.mission import Mission
         return Mission
     if name == "Run":
-        from .run import Run
+        from .flight.run import Run
         return Run
     raise AttributeError(f"module 'twinlift' has no attribute {name!r}")
 
@@ -43,5 +42,5 @@ __all__ = ["Mission", "Run", "TwinliftError", "ConfigError", "TrimError", "RunFa
 
 def load(path, overrides=None):
     """A mission from its file: Mission.from_yaml(path, overrides)."""
-    from .mission import Mission
+    from .flight.mission import Mission
     return Mission.from_yaml(path, overrides)

@@ -185,13 +185,14 @@ def _cpu_id() -> str:
     return _CPU
 
 
-#: modules nothing cached through compile_cached depends on (files, results, the user,
-#: the trims): editing them does not invalidate compiled code
-_NOT_IN_FUNCTIONS = {"cli", "config", "results.py", "plots.py", "scorecard.py", "mission.py", "run.py",
-                     "commands.py", "references.py", "trim_single.py", "linearize.py", "outdir.py",
-                     "sas_gains.py", "trim.py", "__init__.py", "atmosphere.py", "modes.py", "linear.py",
-                     "view.py", "errors.py", "tables.py", "params.py", "routes.py",
-                     "data", "campaign", "ratings.py", "progress.py"}
+#: modules and folders (relative to twinlift/) that nothing cached through compile_cached
+#: depends on (files, results, the user, the trims, the linear models): editing them does
+#: not invalidate compiled code
+_NOT_IN_FUNCTIONS = {"cli", "config", "campaign", "data", "io", "analysis", "linear",
+                     "__init__.py", "version.py", "errors.py",
+                     "model/params.py", "aero/ratings.py", "air/atmosphere.py",
+                     "control/commands.py", "control/routes.py", "control/sas_gains.py",
+                     "flight/trim.py", "flight/trim_single.py", "flight/mission.py", "flight/run.py"}
 _SOURCE_KEY: dict = {}
 
 
@@ -205,7 +206,7 @@ def source_key(everything: bool = False) -> str:
         h = hashlib.sha256()
         for f in sorted(root.rglob("*.py")):
             rel = f.relative_to(root)
-            if rel.parts[0] in _NOT_IN_FUNCTIONS and not everything:
+            if (rel.parts[0] in _NOT_IN_FUNCTIONS or rel.as_posix() in _NOT_IN_FUNCTIONS) and not everything:
                 continue
             h.update(str(rel).encode())
             h.update(f.read_bytes())
@@ -225,7 +226,7 @@ def _digest(*parts: str, flags=()) -> str:
 
 
 def _file_sha(path: Path) -> str:
-    from .outdir import file_sha256
+    from .io.outdir import file_sha256
     return file_sha256(path)
 
 

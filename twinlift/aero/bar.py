@@ -18,8 +18,8 @@ from pathlib import Path
 
 import casadi as ca
 
-from twinlift import tables
-from twinlift.aero.load import _components
+from ..io import tables
+from .load import _components
 
 BAR_YAML = Path(__file__).resolve().parent / "data" / "bar.yaml"
 RESOURCE = "twinlift.aero:data/bar.yaml"

@@ -37,7 +37,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from twinlift import tables
+from ..io import tables
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 LOAD_YAML = DATA_DIR / "load.yaml"

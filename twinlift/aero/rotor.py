@@ -335,7 +335,7 @@ def flapping_system(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = 
     products instead of the 24-node quadrature (209 operations against 1,597 with numbers for
     the constants, 562 against 1,867 with symbols).
     The coefficients depend on the rotor constants only: in a compiled step they are the same
-    for every step of a run (``twinlift.simulate`` computes them once). Same values as the
+    for every step of a run (``twinlift.flight.simulate`` computes them once). Same values as the
     quadrature to rounding (``tests/test_aero_uh60.py``)."""
     state = (kin.mux, kin.muy, kin.pb, kin.qb, theta0, A1, B1)
     const = tuple(getattr(rd, f) for f in _FLAP_CONST)

@@ -36,8 +36,8 @@ from pathlib import Path
 
 import casadi as ca
 
-from twinlift import tables
-from twinlift.errors import ConfigError
+from ..io import tables
+from ..errors import ConfigError
 
 from . import controls, empennage, fuselage, main_rotor, rotor, tail_rotor
 from . import frames as fr
@@ -47,7 +47,7 @@ UH60_YAML = Path(__file__).resolve().parent / "data" / "uh60.yaml"
 RESOURCE = "twinlift.aero:data/uh60.yaml"
 
 #: entries of data/uh60.yaml that choose between equations (0 or 1), not numbers: a plant's
-#: values of these are part of its structure (twinlift.system.Plant.options), folded into its
+#: values of these are part of its structure (twinlift.model.system.Plant.options), folded into its
 #: compiled code like the cable model; changing one compiles once (docs/performance.md)
 MODEL_OPTIONS = ("tail_wake_model", "wake_far_field", "tr_coning_option", "kappa_in_inflow", "emp_resolution",
                  "mr_inflow_gradient", "hs_surface_tables")

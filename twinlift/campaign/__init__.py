@@ -60,7 +60,7 @@ def provenance(command=None) -> dict:
     import numpy
     import pandas
 
-    from .. import __version__
+    from ..version import __version__
     return {"twinlift": __version__, "casadi": casadi.__version__, "numpy": numpy.__version__,
             "pandas": pandas.__version__, "dask": dask.__version__, "distributed": distributed.__version__,
             "python": platform.python_version(), "platform": platform.platform(),
@@ -192,7 +192,7 @@ class Campaign:
     def base(self):
         """The base mission (twinlift.Mission), without the campaign's overrides."""
         if self._base is None:
-            from ..mission import Mission
+            from ..flight.mission import Mission
             self._base = Mission.from_dict(self.mission_document(), str(self.mission_path))
         return self._base
 
@@ -266,7 +266,7 @@ class Campaign:
 
     def fingerprint(self) -> dict:
         """What a resumed campaign must share with the journal's."""
-        from .. import __version__
+        from ..version import __version__
         return {"campaign": document_key(self.document), "mission": document_key(self.mission_document()),
                 "samples": document_key([self.overrides(i) for i in range(self.size)]), "software": __version__}
 
@@ -450,7 +450,7 @@ class Campaign:
         return df
 
     def _write_meta(self, folder, meta: dict, extra: dict | None = None) -> None:
-        from ..results import json_text
+        from ..io.results import json_text
         d = {"campaign_file": self.source, "mission_file": str(self.mission_path), "status": meta.get("status"),
              "started": meta.get("started"), "ended": meta.get("ended"),
              "provenance": provenance(meta.get("command")), "cluster": meta.get("cluster", {}),

@@ -30,7 +30,7 @@ import uuid
 import warnings
 
 from ..errors import ConfigError, InstallationError, one_line
-from ..progress import StderrLine
+from ..io.progress import StderrLine
 
 
 #: Dask settings of the embedded cluster's workers (the nanny hands them to every worker it

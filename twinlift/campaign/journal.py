@@ -26,7 +26,7 @@ import time
 from pathlib import Path
 
 from ..errors import ConfigError, OutputError
-from ..results import finite, os_cause
+from ..io.results import finite, os_cause
 
 JOURNAL = ".journal.jsonl"
 LOCK = ".campaign.lock"

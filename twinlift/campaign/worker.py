@@ -9,7 +9,7 @@ one sample can hand to the next in the same process:
   change (a mass, the wind, an aerodynamic coefficient) trims again. The trim is
   deterministic (it starts from the same guess every time), so a reused trim is the trim
   the sample would have computed;
-- the compiled steps (twinlift.simulate.Stepper), pooled by their structure (cables,
+- the compiled steps (twinlift.flight.simulate.Stepper), pooled by their structure (cables,
   integrator, flapping, controller rotor): the compiled code depends only on structure,
   never on numbers, so every sample of that structure flies the same loaded step. A step
   is checked out by one sample at a time (threads of one worker never share one).
@@ -34,7 +34,7 @@ import threading
 import time
 from pathlib import Path
 
-#: key paths of the resolved mission the trim does not depend on (twinlift.mission.Mission.trim
+#: key paths of the resolved mission the trim does not depend on (twinlift.flight.mission.Mission.trim
 #: reads the system's parameters, density, aerodynamics and limits, the trim section and the
 #: steady wind; it never reads these)
 TRIM_INDEPENDENT = (("mission",), ("output",), ("atmosphere", "turbulence"), ("atmosphere", "gusts"),
@@ -77,7 +77,7 @@ def trim_key(mission) -> str:
 
 def base_mission(doc: dict, source: str, key: str | None = None):
     """The base mission of a document, parsed once per process."""
-    from ..mission import Mission
+    from ..flight.mission import Mission
     key = key or document_key(doc)
     with _lock:
         m = _bases.get(key)
@@ -95,10 +95,10 @@ def base_mission(doc: dict, source: str, key: str | None = None):
 # ---------------------------------------------------------------- the compiled steps, pooled
 
 def _install_pool() -> None:
-    """Route twinlift.simulate.Stepper through the pool while a sample prepares (only then,
+    """Route twinlift.flight.simulate.Stepper through the pool while a sample prepares (only then,
     and only in this thread; everywhere else Stepper is constructed as usual)."""
     global _installed
-    from .. import simulate
+    from ..flight import simulate
     with _lock:
         if _installed:
             return
@@ -250,7 +250,7 @@ def row_from_summary(summary: dict) -> dict:
 
 
 def _series_bytes(flight, sample: int, source: str, values: dict) -> bytes:
-    from .. import results
+    from ..io import results
     with tempfile.TemporaryDirectory(prefix="twinlift-sample-") as d:
         p = Path(d) / "series.parquet"
         meta = {"sample": sample, "complete": bool(flight.complete), "mission_file": source, "overrides": values}
@@ -279,9 +279,9 @@ def run_sample(job: dict) -> dict:
     """
     import numpy as np
 
-    from .. import mission as mission_mod
+    from ..flight import mission as mission_mod
     from ..errors import ConfigError, TrimError, one_line
-    from ..run import Run
+    from ..flight.run import Run
     t0 = time.perf_counter()
     sample = int(job["sample"])
     row: dict = {"sample": sample, "complete": False, "failure_kind": "", "failure_cause": "",
@@ -357,7 +357,7 @@ def warm(job: dict, pool: bool = True) -> dict:
                 with pooling():
                     m.prepare(tiered=False)
             except Exception:  # noqa: BLE001 - no trim: at least the compiled step
-                from .. import simulate
+                from ..flight import simulate
                 c = m.config
                 with pooling():
                     simulate.Stepper(m.plant, scheme=c.mission.integrator, flapping=c.mission.plant_flapping,
@@ -382,5 +382,5 @@ def versions() -> dict:
 
     import casadi
 
-    from .. import __version__
+    from ..version import __version__
     return {"twinlift": __version__, "casadi": casadi.__version__, "python": platform.python_version()}

@@ -63,7 +63,7 @@ def main(argv=None) -> int:
 def _run(args) -> int:
     from pathlib import Path
 
-    from .. import results
+    from ..io import results
     from ..campaign import Campaign
     from ..errors import ConfigError
 

@@ -188,5 +188,5 @@ def standard_options(parser, prog: str) -> None:
 def version_text(prog: str) -> str:
     import casadi
 
-    from .. import __version__
+    from ..version import __version__
     return f"{prog} (twinlift {__version__}, CasADi {casadi.__version__}, Python {sys.version.split()[0]})"

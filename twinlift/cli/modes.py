@@ -7,7 +7,7 @@
 
 Linearizes the system (twinlift.linear: minimal coordinates for inelastic cables, all 48
 states for elastic ones) for the bare airframe, with the SAS and with the paper's outer
-loop closed, and prints each loop's modes (twinlift.modes: eigenvalue, name, damping,
+loop closed, and prints each loop's modes (twinlift.linear.modes: eigenvalue, name, damping,
 frequency, period, time to half or double amplitude). ``--set`` takes the mission
 overrides of twinlift-sim. ``--mat PREFIX`` writes PREFIX_<loop>.mat (A, B, C, D, names,
 basis) for MATLAB; ``--figure FILE`` the eigenvalue map of the loops and the main mode
@@ -21,7 +21,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from twinlift.errors import ConfigError
+from ..errors import ConfigError
 
 from . import common
 
@@ -48,7 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _loops(text: str) -> list[str]:
-    from twinlift.linear import LOOPS
+    from ..linear.twin import LOOPS
     out = [s.strip() for s in text.split(",") if s.strip()]
     bad = [s for s in out if s not in LOOPS]
     if bad or not out:
@@ -57,16 +57,17 @@ def _loops(text: str) -> list[str]:
 
 
 def _body(args) -> int:
-    from twinlift import artifacts, linear, modes
-    from twinlift.errors import OutputError
-    from twinlift.mission import Mission
-    from twinlift.results import json_text
+    from .. import artifacts
+    from ..linear import twin, modes
+    from ..errors import OutputError
+    from ..flight.mission import Mission
+    from ..io.results import json_text
 
     loops = _loops(args.loops)
     mission = Mission.from_yaml(args.mission, args.sets)
     artifacts.manifest()
-    op = linear.operating_point(mission)
-    lins = {lp: linear.linearize(mission, lp, args.inputs, args.basis, op=op) for lp in loops}
+    op = twin.operating_point(mission)
+    lins = {lp: twin.linearize(mission, lp, args.inputs, args.basis, op=op) for lp in loops}
     tables = {lp: modes.modes(lin) for lp, lin in lins.items()}
     if args.mat:
         for lp, lin in lins.items():

@@ -2,8 +2,8 @@
 
 Writes into DIR (default: the mission file's output.folder), as a transaction (the old
 results stay until the new ones are complete; files twinlift did not write are never
-touched; twinlift.outdir):
-  timeseries.csv, timeseries.parquet   one row per step (columns and units: twinlift.results)
+touched; twinlift.io.outdir):
+  timeseries.csv, timeseries.parquet   one row per step (columns and units: twinlift.io.results)
   trim.json        the trim, as `twinlift-trim MISSION.yaml --json` prints it
   summary.json     the scorecard (the paper's claims, the project's checks), provenance
   fig05..fig12     the paper's Figs. 5-12 (PNG, PDF or SVG)
@@ -48,11 +48,12 @@ def main(argv=None) -> int:
 
 
 def _run(args) -> int:
-    from .. import artifacts, results
+    from .. import artifacts
+    from ..io import results
     from ..errors import ConfigError, Interrupted
-    from ..mission import Mission
-    from ..outdir import OutputFolder
-    from ..progress import ProgressBar
+    from ..flight.mission import Mission
+    from ..io.outdir import OutputFolder
+    from ..io.progress import ProgressBar
 
     results.ignore_file_size_signal()
     t_start = time.perf_counter()

@@ -28,8 +28,8 @@ import argparse
 import math
 import sys
 
-from twinlift.aero import uh60
-from twinlift.errors import ConfigError, suggest
+from ..aero import uh60
+from ..errors import ConfigError, suggest
 
 from . import common
 
@@ -149,8 +149,8 @@ def format_table(d: dict) -> str:
 
 def run_single(args) -> int:
     """``--single``: trim one UH-60A at ``args.airspeed_kt``; print a table or JSON; exit status."""
-    from twinlift.results import json_text
-    from twinlift.trim_single import trim_single
+    from ..io.results import json_text
+    from ..flight.trim_single import trim_single
 
     if args.airspeed_kt is None:
         raise UsageError("--single needs --airspeed-kt V (knots)")
@@ -183,7 +183,7 @@ def format_twin_table(d: dict, source: str, P: dict, cables: str, limits) -> str
     """Readable table of a twin-lift trim beside the paper's Table 2; limits: the run's
     (lo, hi) blade-angle limits, rad."""
     h = P["h1"] if P["h1"] == P["h2"] else None
-    from twinlift import references
+    from ..analysis import references
     paper = references.table2().get(round(h, 6)) if h is not None else None
     limits = _limits_text(*limits)
     head = f"Twin-lift trim (Eq. 59) of {source}: h1 = {P['h1']:g} ft, h2 = {P['h2']:g} ft, {cables} cables"
@@ -202,9 +202,9 @@ def format_twin_table(d: dict, source: str, P: dict, cables: str, limits) -> str
 
 def run_mission(args) -> int:
     """MISSION.yaml: the twin-lift trim; prints a table beside Table 2, or JSON."""
-    from twinlift import artifacts
-    from twinlift.mission import Mission
-    from twinlift.results import json_text
+    from .. import artifacts
+    from ..flight.mission import Mission
+    from ..io.results import json_text
 
     mission = Mission.from_yaml(args.mission, args.sets)
     artifacts.manifest()

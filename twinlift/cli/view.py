@@ -18,7 +18,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from twinlift.errors import ConfigError, OutputError
+from ..errors import ConfigError, OutputError
 
 from . import common
 
@@ -50,7 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _write_page(view, data, out: Path) -> None:
     """Write the page: into a twinlift results folder as one of its recorded files (under its
     lock); elsewhere only over nothing or over an earlier replay page."""
-    from twinlift import outdir
+    from ..io import outdir
     if outdir.is_results_folder(out.parent):
         with outdir.OutputFolder(out.parent, overwrite=True, given_as="--out") as folder:
             view.write_html(data, folder.path(out.name))
@@ -69,7 +69,7 @@ def _write_page(view, data, out: Path) -> None:
 
 
 def _body(args) -> int:
-    from twinlift import view
+    from ..io import view
     if args.gif and args.mp4:
         raise ConfigError("give --gif or --mp4, not both (one animation per call)")
     anim = ("gif", args.gif) if args.gif else ("mp4", args.mp4) if args.mp4 else None

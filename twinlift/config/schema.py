@@ -56,7 +56,7 @@ def _pair(v, what: str):
 # ---------------------------------------------------------------- parameter tables
 
 def check_param_values(v: dict) -> dict:
-    from .. import params as mb_params
+    from ..model import params as mb_params
     names = signals.PARAMS
     for k, val in v.items():
         if k not in names:
@@ -103,8 +103,8 @@ class Sas(_Strict):
     @field_validator("gains")
     @classmethod
     def _gains(cls, v):
-        from ..sas import GAIN_NAMES
-        from ..sas_gains import AUTHORITY_NAMES
+        from ..control.sas import GAIN_NAMES
+        from ..control.sas_gains import AUTHORITY_NAMES
         names = list(GAIN_NAMES) + list(AUTHORITY_NAMES)
         for k, val in v.items():
             if k not in names:
@@ -212,7 +212,7 @@ class System(_Strict):
 class Trim(_Strict):
     """The initial condition. In still air with airspeed_kt = 0 it is the paper's Eq. 59
     hover; with a steady wind (atmosphere.wind) or airspeed_kt > 0 it is the steady flight
-    of the whole formation (twinlift.trim)."""
+    of the whole formation (twinlift.flight.trim)."""
 
     load_position_ft: tuple[Number, Number] = (0.0, 0.0)   # x4, y4 at t = 0
     load_height_ft: Number = Field(0.0, ge=-1000.0, le=10000.0)  # up; z4 = -height
@@ -555,7 +555,7 @@ TOP_KEYS = tuple(MissionFile.model_fields)
 
 def merged_parameters(cfg: MissionFile) -> dict:
     """The multibody parameters of the plant: defaults with system.parameters applied."""
-    from .. import params as mb_params
+    from ..model import params as mb_params
     P = mb_params.defaults()
     P.update(cfg.system.parameters)
     return P

@@ -51,22 +51,22 @@ def step(kin, acc, x1, x2, dt, scheme: str):
 
 def free_flight_stepper(cables: str, scheme: str = "rk4", project: bool = False):
     """CasADi Function (x, w, p, dt) -> x_next for the bare multibody model, w held."""
-    from . import model, params
+    from ..model import equations, params
 
-    x = ca.SX.sym("x", model.NX)
-    w = ca.SX.sym("w", model.NW)
+    x = ca.SX.sym("x", equations.NX)
+    w = ca.SX.sym("w", equations.NW)
     p = ca.SX.sym("p", len(params.names()))
     dt = ca.SX.sym("dt")
-    E = model.fn("E")
+    E = equations.fn("E")
 
     def kin(a, b):
         return ca.mtimes(E(a), b)
 
     def acc(a, b, tau):
-        return model.accelerations(ca.vertcat(a, b), w, p, cables)[0]
+        return equations.accelerations(ca.vertcat(a, b), w, p, cables)[0]
 
-    x1n, x2n = step(kin, acc, x[:model.NX1], x[model.NX1:], dt, scheme)
+    x1n, x2n = step(kin, acc, x[:equations.NX1], x[equations.NX1:], dt, scheme)
     xn = ca.vertcat(x1n, x2n)
     if project:
-        xn = model.project_expr(xn, p)
+        xn = equations.project_expr(xn, p)
     return ca.Function(f"step_{cables}_{scheme}", [x, w, p, dt], [xn], ["x", "w", "p", "dt"], ["x_next"])

@@ -29,12 +29,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import air as air_data
-from . import commands, compiled, config, controller, model, params as mb_params, sas, sas_gains, signals
-from . import simulate, system, trim as twin_trim
-from .aero import bar, load, uh60
-from .aero.frames import DEG, KT
-from .errors import ConfigError, RunFailure, TrimError
+from ..air import points as air_data
+from ..control import commands, feedback, sas, sas_gains
+from .. import compiled, config, signals
+from ..model import equations, params as mb_params
+from . import simulate, trim as twin_trim
+from ..model import system
+from ..aero import bar, load, uh60
+from ..aero.frames import DEG, KT
+from ..errors import ConfigError, RunFailure, TrimError
 
 
 class Mission:
@@ -109,7 +112,7 @@ class Mission:
 
     @property
     def parameters(self) -> dict:
-        """The plant's multibody parameters (names of twinlift.params), internal units."""
+        """The plant's multibody parameters (names of twinlift.model.params), internal units."""
         return config.merged_parameters(self.config)
 
     @property
@@ -139,8 +142,8 @@ class Mission:
 
     def segments(self) -> list[commands.Segment]:
         """The mission's segments (targets relative to the start) as quintic moves (changes;
-        ft, and rad for the heading channel), with the route's legs (twinlift.routes)."""
-        from . import routes
+        ft, and rad for the heading channel), with the route's legs (twinlift.control.routes)."""
+        from ..control import routes
         last = {ch: 0.0 for ch in (*signals.CHANNELS, "heading")}
         out = []
         for s in sorted(self.config.mission.segments, key=lambda s: s.start_s):
@@ -153,7 +156,7 @@ class Mission:
 
     # ------------------------------------------------------------ trim, prepare, run
     def trim(self, enforce_limits: bool = True) -> twin_trim.TwinTrim:
-        """The initial condition (twinlift.trim): Eq. 59 hover in still air, else steady flight
+        """The initial condition (twinlift.flight.trim): Eq. 59 hover in still air, else steady flight
         of the whole formation in the mission's steady wind (cached). enforce_limits False:
         return a trim whose blade angles lie beyond the limits instead of raising TrimError
         (for study: it cannot be flown)."""
@@ -209,7 +212,7 @@ class Mission:
                                    design=m.controller_rotor, jit=jit, tiered=tiered,
                                    meanwhile=lambda: done.append(self.trim()))  # while the step compiles
         tr, trim_seconds = done[0], stepper.meanwhile_seconds
-        y_trim = np.array(model.fn("outputs")(tr.x[:signals.NX1])).ravel()
+        y_trim = np.array(equations.fn("outputs")(tr.x[:signals.NX1])).ravel()
         gains = named_gains(c)
         lo, hi = self.limits
         ctrl = self.control_vector(tr)
@@ -239,7 +242,7 @@ class Mission:
         t0 = time.perf_counter()
         setup = self.prepare() if setup is None else setup
         if progress is True:
-            from .progress import ProgressBar
+            from ..io.progress import ProgressBar
             progress = ProgressBar()
         flight = fly(setup, sinks=sinks, path=path, progress=progress or None, stop_flag=stop)
         return Run(self, setup, flight, wall_seconds=time.perf_counter() - t0)
@@ -251,7 +254,7 @@ def control_vector(trim, gains: dict | None = None, limits=None, sas_g=None, sas
     {K_P, K_D, K_I} (default Table 3), limits (lo, hi) rad per helicopter (default the UH-60
     data's, paper Table 2), SAS gains and authority (default twinlift/data/sas.yaml), the
     load-swing damping gains along and across the bar (1/s; 0: the paper's controller)."""
-    gains = {k: controller.TABLE3[k] for k in ("K_P", "K_D", "K_I")} if gains is None else gains
+    gains = {k: feedback.TABLE3[k] for k in ("K_P", "K_D", "K_I")} if gains is None else gains
     lo, hi = limits if limits is not None else uh60.control_limits(uh60.load_params())
     if sas_g is None or sas_auth is None:
         g0, a0 = sas_gains.load_sas()
@@ -265,7 +268,7 @@ def control_vector(trim, gains: dict | None = None, limits=None, sas_g=None, sas
 def preflight_warnings(setup) -> list[str]:
     """What the trim says before the flight: controls close to their limits (below
     mission.failure.min_trim_margin_deg) and rotor power above the UH-60A's ratings."""
-    from . import ratings
+    from ..aero import ratings
     out = []
     lo, hi = setup.limits
     bound = setup.cfg.mission.failure.min_trim_margin_deg
@@ -282,7 +285,7 @@ def preflight_warnings(setup) -> list[str]:
                            f"(mission.failure.min_trim_margin_deg = {bound:g}): a manoeuvre may saturate it")
     a = setup.a
     P_heli = system.aero_tables(a)[0]
-    from .aero import uh60 as _uh
+    from ..aero import uh60 as _uh
     for i in range(2):
         z = setup.trim.z[system.NZ * i:system.NZ * (i + 1)]
         x = setup.trim.x
@@ -304,7 +307,7 @@ def named_gains(cfg: config.MissionFile) -> dict:
     (with the heading stiffness of mission.heading on psi1, psi2 under the blended policy,
     and the load-offset stiffness of mission.swing_damping on outputs 7 and 8 while it is on)."""
     g = cfg.mission.gains
-    out = {k: np.array(getattr(g, k) if getattr(g, k) is not None else controller.TABLE3[k], float)
+    out = {k: np.array(getattr(g, k) if getattr(g, k) is not None else feedback.TABLE3[k], float)
            for k in ("K_P", "K_D", "K_I")}
     h = cfg.mission.heading
     if h.policy != "paper":
@@ -370,7 +373,7 @@ class Flight:
     extras: dict = field(default_factory=dict)
 
     def column(self, name: str) -> np.ndarray:
-        from .results import columns
+        from ..io.results import columns
         return self.data[:, columns().index(name)]
 
 
@@ -515,7 +518,7 @@ def fly(setup: Setup, sinks=(), path: str = "fused", progress=None, stop_flag=No
     it) and, when the run is complete or interrupted, a last row with the state it ended in
     and the control the controller would apply there: a 112-s mission at 0.0125 s has 8,961
     rows, from t = 0 to t = 112 s."""
-    from . import results
+    from ..io import results
     st = setup.stepper
     K = st.chunk
     ncols = len(results.columns())

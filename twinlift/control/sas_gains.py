@@ -2,10 +2,10 @@
 
 The paper's gains (its Ref. 14) are not public; ``sas.yaml`` holds an engineering choice made
 by the single-axis pole-placement rule of :func:`design_gains` on the hover linearization of
-one free UH-60A (:func:`twinlift.linearize.linearize`); ``scripts/sas_design.py`` applies the
+one free UH-60A (:func:`twinlift.linear.single.linearize`); ``scripts/sas_design.py`` applies the
 rule, prints the gains and the hover eigenvalues with and without the SAS (``docs/sas.md``).
 
-Gains, order :data:`twinlift.sas.GAIN_NAMES` = ``(K_w, K_q, K_theta, K_p, K_phi, K_r)``:
+Gains, order :data:`twinlift.control.sas.GAIN_NAMES` = ``(K_w, K_q, K_theta, K_p, K_phi, K_r)``:
 ``K_w`` in/(ft/s), ``K_q, K_p, K_r`` in/(rad/s), ``K_theta, K_phi`` in/rad (cockpit inches,
 TM-85890 senses: collective + up, longitudinal + aft, lateral + right, pedal + right; ``w`` + down).
 Authority, order ``(delta_c, delta_e, delta_a, delta_p)``: +- inches of SAS output per channel.
@@ -17,9 +17,9 @@ import functools
 
 import numpy as np
 
-from twinlift import tables
-from twinlift.errors import UnknownNameError, suggest
-from twinlift.sas import GAIN_NAMES
+from ..io import tables
+from ..errors import UnknownNameError, suggest
+from .sas import GAIN_NAMES
 
 RESOURCE = "twinlift:data/sas.yaml"
 AUTHORITY_NAMES = ("authority_c", "authority_e", "authority_a", "authority_p")
@@ -54,7 +54,7 @@ def describe_sas() -> dict:
 def load_sas(overrides: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """``(gains (6), authority (4))`` from ``sas.yaml``, with ``overrides`` applied.
 
-    ``gains`` in the order :data:`twinlift.sas.GAIN_NAMES` (in/(ft/s), in/(rad/s), in/rad,
+    ``gains`` in the order :data:`twinlift.control.sas.GAIN_NAMES` (in/(ft/s), in/(rad/s), in/rad,
     in/(rad/s), in/rad, in/(rad/s)); ``authority`` +- in for ``(delta_c, delta_e, delta_a,
     delta_p)``. ``overrides``: ``{name: value}`` with names from :data:`GAIN_NAMES` and
     :data:`AUTHORITY_NAMES`; an unknown name raises ``KeyError`` naming it (and the closest
@@ -82,7 +82,7 @@ def design_targets() -> dict:
 def design_gains(A, B_stick, targets: dict | None = None) -> np.ndarray:
     """Gains ``(K_w, K_q, K_theta, K_p, K_phi, K_r)`` by single-axis pole placement.
 
-    ``A`` (9x9) and ``B_stick`` (9x4, per inch) of :func:`twinlift.linearize.linearize`
+    ``A`` (9x9) and ``B_stick`` (9x4, per inch) of :func:`twinlift.linear.single.linearize`
     (states ``u, v, w, p, q, r, phi, theta, psi``; inputs ``delta_c, delta_e, delta_a,
     delta_p``). Each SAS loop is closed on its own axis, keeping only the on-axis damping
     derivative and control power (``Z_w = A[w,w]``, ``Z_c = B[w,c]``, ``M_q = A[q,q]``,
@@ -98,7 +98,7 @@ def design_gains(A, B_stick, targets: dict | None = None) -> np.ndarray:
     * yaw ``dr/dt = N_r r + N_p d_p``, ``d_p = -K_r r``: pole at ``-1/tau_r``, ``K_r = (1/tau_r + N_r)/N_p``.
 
     The coupled poles of ``A + B_stick K`` differ from these targets (hover cross-coupling
-    is strong); :mod:`twinlift.linearize` computes them.
+    is strong); :mod:`twinlift.linear.single` computes them.
     """
     t = design_targets() if targets is None else dict(targets)
     A = np.asarray(A, float)

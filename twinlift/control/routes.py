@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 
-from .aero.frames import DEG, KT
+from ..aero.frames import DEG, KT
 from .commands import Segment
 
 #: peak speed, acceleration and jerk of the normalized quintic (per unit distance and time)

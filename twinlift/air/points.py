@@ -1,4 +1,4 @@
-"""The air each body meets over a mission: the mission file's atmosphere (twinlift.atmosphere)
+"""The air each body meets over a mission: the mission file's atmosphere (twinlift.air.atmosphere)
 sampled at the nominal positions of the aerodynamic points, as the step's air input.
 
 Nominal positions: each point (signals.AIR_POINTS: rotor hubs, fuselage, stabilator and fin
@@ -23,9 +23,11 @@ import math
 
 import numpy as np
 
-from . import commands, config, signals, system
-from .aero import frames as fr
-from .aero.frames import DEG, KT
+from ..control import commands
+from .. import config, signals
+from ..model import system
+from ..aero import frames as fr
+from ..aero.frames import DEG, KT
 
 
 def spec(cfg: config.MissionFile):
@@ -58,10 +60,10 @@ def reference_height(cfg: config.MissionFile) -> float:
     """Height (ft) at which the turbulence's intensities and scales are taken: the main
     rotors' at the trim (an engineering choice: the helicopters' rotors meet most of the
     air's forces), clamped to the low-altitude range 10-1000 ft."""
-    from . import configuration
-    x = configuration.hover_state(config.merged_parameters(cfg), load_position=(0.0, 0.0, -cfg.trim.load_height_ft),
+    from ..model import geometry
+    x = geometry.hover_state(config.merged_parameters(cfg), load_position=(0.0, 0.0, -cfg.trim.load_height_ft),
                                   psi_bar=cfg.trim.bar_heading_deg * DEG)
-    from .aero import uh60
+    from ..aero import uh60
     pts = trim_points(x, uh60.load_params(cfg.system.aero.uh60))
     height = -0.5 * (pts[signals.AIR_POINTS.index("mr_1"), 2] + pts[signals.AIR_POINTS.index("mr_2"), 2])
     return float(min(max(height, 10.0), 1000.0))
@@ -100,11 +102,11 @@ def trim_wind(cfg: config.MissionFile) -> np.ndarray:
     if a.wind.speed_kt == 0.0:
         return system.still_air()
     from . import atmosphere as atm
-    from . import configuration
+    from ..model import geometry
     x0, y0 = cfg.trim.load_position_ft
-    x = configuration.hover_state(config.merged_parameters(cfg), load_position=(x0, y0, -cfg.trim.load_height_ft),
+    x = geometry.hover_state(config.merged_parameters(cfg), load_position=(x0, y0, -cfg.trim.load_height_ft),
                                   psi_bar=cfg.trim.bar_heading_deg * DEG)
-    from .aero import uh60
+    from ..aero import uh60
     pts = trim_points(x, uh60.load_params(cfg.system.aero.uh60))
     return atm.mean_wind(pts, spec(cfg)).ravel()
 
@@ -120,7 +122,7 @@ class Provider:
         if self.calm:
             return
         from . import atmosphere as atm
-        from .aero import uh60
+        from ..aero import uh60
         self.spec = spec(cfg)
         self.p0 = trim_points(setup.trim.x, uh60.load_params(cfg.system.aero.uh60))  # (12, 3)
         self.velocity = np.asarray(setup.trim.velocity, float)

@@ -30,8 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import signals
-from .errors import OutputError
+from .. import signals
+from ..errors import OutputError
 
 RAD2DEG = 180.0 / math.pi  # rad -> deg, at the edge
 HP = 550.0                 # ft lb/s per hp

@@ -35,8 +35,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import results, signals
-from .errors import ConfigError, OutputError
+from . import results
+from .. import signals
+from ..errors import ConfigError, OutputError
 
 #: frames per second of flight in the page (the series is resampled to these times)
 FPS = 30
@@ -182,8 +183,9 @@ def frame_geometry(c, P) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _parameters(summary: dict, cfg=None):
     """(multibody parameters, UH-60 parameters, mission config or None) of a run."""
-    from . import config, params
-    from .aero import uh60
+    from .. import config
+    from ..model import params
+    from ..aero import uh60
     if cfg is None:
         prov = summary.get("provenance") or {}
         doc = prov.get("mission")
@@ -312,8 +314,8 @@ def _commanded_path(series_t, cmd_flown, cfg, t_end_planned, fps) -> np.ndarray:
     if cfg is None or t_end_planned <= series_t[-1] + 1e-6:
         return cmd_flown
     try:
-        from . import commands
-        from .mission import Mission
+        from ..control import commands
+        from ..flight.mission import Mission
         segs = Mission(cfg, "<summary>").segments()
         t_more = frame_times(series_t[-1], t_end_planned, fps)[1:]
         if t_more.size == 0:

@@ -10,7 +10,7 @@
     run.save("results/x")               # timeseries.csv/.parquet, trim.json, summary.json, figures
 
 Files written by save() (and by twinlift-sim), into a folder written as a transaction
-(twinlift.outdir): timeseries.csv, timeseries.parquet, trim.json, summary.json and the
+(twinlift.io.outdir): timeseries.csv, timeseries.parquet, trim.json, summary.json and the
 figures fig05_load_x ... fig12_load_aero in the chosen format.
 """
 
@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import plots, results, scorecard
+from ..io import plots, results
+from ..analysis import scorecard
 
 
 def provenance(mission, command=None) -> dict:
@@ -31,7 +32,7 @@ def provenance(mission, command=None) -> dict:
     import casadi
     import numpy
 
-    from . import __version__
+    from ..version import __version__
     return {"twinlift": __version__, "casadi": casadi.__version__, "numpy": numpy.__version__,
             "python": platform.python_version(), "platform": platform.platform(),
             "mission_file": mission.source, "command": list(command) if command is not None else None,
@@ -117,11 +118,11 @@ class Run:
 
     def write_files(self, out, formats=("csv", "parquet"), figures: bool = True, figure_format: str = "png",
                     dpi: int = 110, written=(), view: bool = False) -> list[str]:
-        """Write the run's files into the staging folder of `out` (twinlift.outdir.OutputFolder);
+        """Write the run's files into the staging folder of `out` (twinlift.io.outdir.OutputFolder);
         `written`: files already there (e.g. the CSV streamed while flying); view: the replay
         page view.html too. Returns the names; summary.json last. Figures that fail to write
         are left out (and named in the summary)."""
-        from .errors import OutputError
+        from ..errors import OutputError
         names = list(written)
         if "csv" in formats and "timeseries.csv" not in names:
             w = results.CsvWriter(out.path("timeseries.csv"), background=False)
@@ -157,9 +158,9 @@ class Run:
              overwrite: bool = False, view: bool = False) -> list[Path]:
         """Write the run's files into folder (defaults: the mission's output section).
 
-        The folder is written as a transaction (twinlift.outdir): an existing non-empty
+        The folder is written as a transaction (twinlift.io.outdir): an existing non-empty
         folder needs overwrite=True, and then only twinlift's own files in it are replaced."""
-        from .outdir import OutputFolder
+        from ..io.outdir import OutputFolder
         o = self.mission.config.output
         formats = tuple(formats if formats is not None else o.formats)
         with OutputFolder(folder, overwrite=overwrite) as out:
@@ -172,10 +173,10 @@ class Run:
         return paths
 
     def view(self, path=None):
-        """The replay page of this run (twinlift.view, docs/view.md): one self-contained
+        """The replay page of this run (twinlift.io.view, docs/view.md): one self-contained
         HTML file that works offline. path: write it there and return the Path; None:
         return the page's HTML text."""
-        from . import view
+        from ..io import view
         data = view.build(self.series, self.summary, cfg=self.mission.config, title=Path(self.mission.source).stem)
         if path is None:
             return view.page_html(data)

@@ -8,7 +8,7 @@ A step (fixed dt, control held over it):
      fixed z_c, design "frozen"); r~ = r + S u_in; D, f* (Eq. 56); v (Eq. 58);
      u_out by least squares (Eq. 57); u = clip(u_in + u_out, limits);
   4. the plant integrated over dt with u held: the paper's scheme or RK4
-     (twinlift.integrators), with the plant's own parameters p, a and the air at its
+     (twinlift.flight.integrators), with the plant's own parameters p, a and the air at its
      points; inside the step the rotor state follows the state with the lagged control,
      and with u at the step's end (Eq. 41 with controls held over each step), or, for the
      "physical" plant, with u throughout (Eq. 39);
@@ -39,9 +39,12 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from . import compiled, controller, integrators, model, sas, signals, system
-from .aero import uh60
-from .errors import InstallationError
+from .. import compiled, signals
+from ..control import feedback, sas
+from . import integrators
+from ..model import equations, system
+from ..aero import uh60
+from ..errors import InstallationError
 
 NS = signals.CARRIED.size
 NCMD = signals.COMMAND.size
@@ -120,7 +123,7 @@ def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str 
     control: r + S u = r(u_prev) + dr/du(u_prev) (u - u_prev), flapping response included.
 
     outputs "paper" are Eq. 50 (y = C1 x1, with the generated grad_x1(E x2)); "attachment"
-    replaces the helicopter c.g.s by their attachment points (controller.hold_outputs),
+    replaces the helicopter c.g.s by their attachment points (feedback.hold_outputs),
     for the trim's hold loop. options: the model options of the controller's model
     (system.Plant.options; None: run-time inputs). rotor_model: the plant's; against the
     dynamic rotor the design model is that plant's quasi-steady limit (the steady inflow
@@ -152,12 +155,12 @@ def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str 
     R = system.body_rotations(x[:signals.NX1])
     u_in, dd = sas.u_in(x, R[0], R[1], k["sas_trim"], k["u_trim"], L, k["sas_gains"], k["sas_authority"])
     r_tilde = r0 + ca.mtimes(S, u_in)
-    y_out = None if outputs == "paper" else controller.hold_outputs(x[:signals.NX1], pc)
-    y, ydot, D, fstar = controller.feedback_terms(x, M, r_tilde, S, y_out)
+    y_out = None if outputs == "paper" else feedback.hold_outputs(x[:signals.NX1], pc)
+    y, ydot, D, fstar = feedback.feedback_terms(x, M, r_tilde, S, y_out)
     cm = signals.COMMAND.unpack(cmd)
-    v = controller.outer_loop(y, ydot, xi, cm["yc"], cm["ycd"], cm["ycdd"], k["K_P"], k["K_D"], k["K_I"],
+    v = feedback.outer_loop(y, ydot, xi, cm["yc"], cm["ycd"], cm["ycdd"], k["K_P"], k["K_D"], k["K_I"],
                               k["swing"], x[signals.X1.index("psi3")])
-    u_out = controller.least_squares(D, v - fstar, k["weights"])
+    u_out = feedback.least_squares(D, v - fstar, k["weights"])
     u_raw = u_in + u_out
     u = ca.fmin(ca.fmax(u_raw, k["u_min"]), k["u_max"])
     sat = ca.if_else(u_raw < k["u_min"], -1, 0) + ca.if_else(u_raw > k["u_max"], 1, 0)
@@ -197,7 +200,7 @@ def plant_first_stage(plant: system.Plant, flapping: str = "lagged", name: str =
     z0 = _rotor(f, flapping, u, u_prev, a, rho, air)(x, 0.0)
     x2dot0, T = f["accel"](x, u, z0, p, a, rho, air)
     w, power = f["wrench"](x, u, z0, a, rho, air)
-    len_err = model.fn("length_error")(x[:signals.NX1], p)
+    len_err = equations.fn("length_error")(x[:signals.NX1], p)
     nz = system.NZ
     flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
     return ca.Function(name, [x, u, u_prev, air, p, a, rho], [x2dot0, T, flap, w[18:21], len_err, power],
@@ -214,7 +217,7 @@ def _dynamic_first_stage(plant, name):
     r = ca.SX.sym("r", signals.NR)
     r_dot, z0, hm = f["rotor_dynamics"](x, u, r, a, rho, air)
     x2dot0, T, w, power = f["accel_h"](x, u, z0, hm, p, a, rho, air)
-    len_err = model.fn("length_error")(x[:signals.NX1], p)
+    len_err = equations.fn("length_error")(x[:signals.NX1], p)
     nz = system.NZ
     flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
     return ca.Function(name, [x, u, u_prev, air, p, a, rho, r], [x2dot0, T, flap, w[18:21], len_err, power, r_dot],
@@ -236,7 +239,7 @@ def _dynamic_rest(plant, scheme, name):
     x1, x2e = x[:signals.NX1], ca.vertcat(x[signals.NX1:], r)
 
     def kin(x1_, x2e_):
-        return ca.mtimes(model.fn("E")(x1_), x2e_[:n2])
+        return ca.mtimes(equations.fn("E")(x1_), x2e_[:n2])
 
     def acc(x1_, x2e_, tau):
         if x1_ is x1 and x2e_ is x2e:
@@ -248,9 +251,9 @@ def _dynamic_rest(plant, scheme, name):
 
     x1n, x2en = integrators.step(kin, acc, x1, x2e, dt, scheme)
     xn = ca.vertcat(x1n, x2en[:n2])
-    drift = model.fn("length_error")(x1n, p)
+    drift = equations.fn("length_error")(x1n, p)
     if plant.cables == "inelastic":
-        xn = model.projection_function()(xn, p)
+        xn = equations.projection_function()(xn, p)
     return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0, r_dot0, r], [xn, drift, x2en[n2:]],
                        ["x", "u", "u_prev", "air", "p", "a", "rho", "dt", "x2dot0", "r_dot0", "r"],
                        ["x_next", "drift", "r_next"])
@@ -260,7 +263,7 @@ def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
                name: str = "plant_rest") -> ca.Function:
     """SX function of the rest of the plant's step: (x, u, u_prev, air, p, a, rho, dt, x2'
     of the first stage) -> (x_next, drift): the other stages of the scheme
-    (twinlift.integrators), and, for inelastic cables, the projection onto the constraints
+    (twinlift.flight.integrators), and, for inelastic cables, the projection onto the constraints
     (twinlift.model); drift is each cable's length error before the projection. The
     dynamic plant: :func:`_dynamic_rest`."""
     if plant.dynamic:
@@ -273,7 +276,7 @@ def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
     x1, x2 = x[:signals.NX1], x[signals.NX1:]
 
     def kin(x1_, x2_):
-        return ca.mtimes(model.fn("E")(x1_), x2_)
+        return ca.mtimes(equations.fn("E")(x1_), x2_)
 
     def acc(x1_, x2_, tau):
         if x1_ is x1 and x2_ is x2:
@@ -283,9 +286,9 @@ def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
 
     x1n, x2n = integrators.step(kin, acc, x1, x2, dt, scheme)
     xn = ca.vertcat(x1n, x2n)
-    drift = model.fn("length_error")(x1n, p)  # what the projection removes (Eqs. 12, 19)
+    drift = equations.fn("length_error")(x1n, p)  # what the projection removes (Eqs. 12, 19)
     if plant.cables == "inelastic":
-        xn = model.projection_function()(xn, p)
+        xn = equations.projection_function()(xn, p)
     return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0], [xn, drift],
                        ["x", "u", "u_prev", "air", "p", "a", "rho", "dt", "x2dot0"], ["x_next", "drift"])
 

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .signals import HEADINGS
+from ..signals import HEADINGS
 
-from .signals import CHANNEL_OUTPUT as CHANNEL_INDEX  # output index (height acts on z4)
-from .signals import CHANNELS
+from ..signals import CHANNEL_OUTPUT as CHANNEL_INDEX  # output index (height acts on z4)
+from ..signals import CHANNELS
 
 
 @dataclass(frozen=True)
@@ -197,7 +197,7 @@ class Commands:
         (2 / omega) later: the target follows whichever is faster, so the turn into the
         path starts before the speed builds up (the filter's lag taken out) and the turn
         back waits until the speed has gone."""
-        from .aero.frames import DEG, KT
+        from ..aero.frames import DEG, KT
         h = self.heading
         s_now, s_ahead = np.hypot(*now), np.hypot(*ahead)
         use_ahead = s_ahead > s_now

@@ -11,8 +11,9 @@ from typing import Mapping
 
 import numpy as np
 
-from . import signals, tables
-from .errors import UnknownNameError, suggest
+from .. import signals
+from ..io import tables
+from ..errors import UnknownNameError, suggest
 
 RESOURCE = "twinlift:data/parameters.yaml"
 ELASTIC_ONLY = signals.ELASTIC_ONLY
@@ -70,7 +71,7 @@ def rule(name: str):
 
 def check(name: str, value) -> float:
     """value as a float, or ConfigError if it is not a finite real number in its range."""
-    from .errors import ConfigError
+    from ..errors import ConfigError
     if isinstance(value, (complex, np.complexfloating)) or isinstance(value, bool):
         raise ConfigError(f"parameter {name}: expected a real number, got {value!r}")
     try:
@@ -97,8 +98,8 @@ def vector(params: Mapping[str, float], cables: str = "inelastic") -> np.ndarray
     """
     order = signals.PARAMS
     if not isinstance(params, Mapping):
-        from .errors import ConfigError
-        raise ConfigError(f"parameters: expected a mapping of names (twinlift.params.defaults()), "
+        from ..errors import ConfigError
+        raise ConfigError(f"parameters: expected a mapping of names (twinlift.model.params.defaults()), "
                           f"got {type(params).__name__}")
     for k in params:
         if k not in order:
@@ -114,5 +115,5 @@ def vector(params: Mapping[str, float], cables: str = "inelastic") -> np.ndarray
             missing.append(k)
     if missing:
         raise UnknownNameError(f"missing parameters: {', '.join(missing)} "
-                               "(start from twinlift.params.defaults())")
+                               "(start from twinlift.model.params.defaults())")
     return out

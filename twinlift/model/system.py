@@ -34,8 +34,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from . import model, params as mb_params, signals
-from .aero import bar, load, uh60
+from . import equations, params as mb_params
+from .. import signals
+from ..aero import bar, load, uh60
 
 NZ = len(uh60.Z_NAMES)
 NU = signals.NU
@@ -68,7 +69,7 @@ def aero_tables(a) -> tuple[dict, dict, dict]:
 
 def body_rotations(x1):
     """[R1, R2, R3, R4], each body -> inertial (3x3), from the generated function."""
-    R = model.fn("rotations")(x1)
+    R = equations.fn("rotations")(x1)
     return [R[3 * n:3 * n + 3, :] for n in range(4)]
 
 
@@ -231,7 +232,7 @@ class _Functions:
             build = getattr(self, f"_{name}", None)
             if build is None:
                 raise KeyError(name)
-            from . import compiled  # the serialized function is kept in the compile cache
+            from .. import compiled  # the serialized function is kept in the compile cache
             self._made[name] = compiled.cached_function(f"system_{name}_{self.plant.cables}", self.plant.key(), build)
         return self._made[name]
 
@@ -263,15 +264,15 @@ class _Functions:
         x, u, z, p, a, rho, air = _symbols()
         hm = ca.SX.sym("harmonics", 4)
         w, power = wrench_expr(x, u, z, self.plant.aero(a), rho, air, hm)
-        x2dot, T = model.accelerations(x, w, p, self.plant.cables)
+        x2dot, T = equations.accelerations(x, w, p, self.plant.cables)
         return ca.Function("accel_h", [x, u, z, hm, p, a, rho, air], [x2dot, T, w, power],
                            ["x", "u", "z", "harmonics", "p", "a", "rho", "air"], ["x2dot", "T", "w", "power"])
 
     def _affine(self):
         x, u, z, p, a, rho, air = _symbols()
         w, _ = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
-        r_u = model.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
-        M = model.fn("M", self.plant.cables)(x[:signals.NX1], p)
+        r_u = equations.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
+        M = equations.fn("M", self.plant.cables)(x[:signals.NX1], p)
         S = ca.jacobian(r_u, u)
         r0 = ca.substitute(r_u, u, ca.DM.zeros(NU))
         return ca.Function("affine", [x, z, p, a, rho, air], [M, r0, S],
@@ -283,8 +284,8 @@ class _Functions:
         ae = self.plant.aero(a)
         zs = rotor_state_expr(x, u, ae, rho, air)
         w, _ = wrench_expr(x, u, zs, ae, rho, air)
-        r_qs = model.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
-        M = model.fn("M", self.plant.cables)(x[:signals.NX1], p)
+        r_qs = equations.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
+        M = equations.fn("M", self.plant.cables)(x[:signals.NX1], p)
         S_qs = ca.jacobian(r_qs, u)
         r_qs0 = r_qs - ca.mtimes(S_qs, u)
         return ca.Function("affine_qs", [x, u, p, a, rho, air], [M, r_qs0, S_qs],
@@ -293,7 +294,7 @@ class _Functions:
     def _accel(self):
         x, u, z, p, a, rho, air = _symbols()
         w, _ = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
-        x2dot, T = model.accelerations(x, w, p, self.plant.cables)
+        x2dot, T = equations.accelerations(x, w, p, self.plant.cables)
         return ca.Function("accel", [x, u, z, p, a, rho, air], [x2dot, T],
                            ["x", "u", "z", "p", "a", "rho", "air"], ["x2dot", "T"])
 
@@ -302,7 +303,7 @@ class _Functions:
         ae = self.plant.aero(a)
         zs = rotor_state_expr(x, u, ae, rho, air)
         w, _ = wrench_expr(x, u, zs, ae, rho, air)
-        xd, T = model.xdot_expr(x, w, p, self.plant.cables)
+        xd, T = equations.xdot_expr(x, w, p, self.plant.cables)
         return ca.Function("xdot", [x, u, p, a, rho, air], [xd, T, zs],
                            ["x", "u", "p", "a", "rho", "air"], ["xdot", "T", "z"])
 
@@ -334,7 +335,7 @@ def still_air() -> np.ndarray:
 def evaluate(plant: Plant, x, u, mb: dict, aero=None, rho: float = 0.0023769, z=None, air=None):
     """Numeric (xdot, T, z) of the physical model (z from u unless given).
 
-    mb: multibody parameters (names of twinlift.params); aero: the aerodynamic data vector
+    mb: multibody parameters (names of twinlift.model.params); aero: the aerodynamic data vector
     (default: the tables' values); air: the air velocity input (default: still air)."""
     f = functions(plant)
     p = mb_params.vector(mb, plant.cables)
@@ -345,5 +346,5 @@ def evaluate(plant: Plant, x, u, mb: dict, aero=None, rho: float = 0.0023769, z=
         xd, T, zz = f["xdot"](x, u, p, a, rho, air)
         return np.array(xd).ravel(), np.array(T).ravel(), np.array(zz).ravel()
     x2d, T = f["accel"](x, u, z, p, a, rho, air)
-    x1d = np.array(model.fn("E")(np.asarray(x)[:24])) @ np.asarray(x)[24:]
+    x1d = np.array(equations.fn("E")(np.asarray(x)[:24])) @ np.asarray(x)[24:]
     return np.r_[x1d, np.array(x2d).ravel()], np.array(T).ravel(), np.asarray(z)

@@ -24,8 +24,9 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from . import artifacts, params as _params
-from .errors import ConfigError
+from .. import artifacts
+from . import params as _params
+from ..errors import ConfigError
 
 NX1 = 24
 NX = 48
@@ -113,7 +114,7 @@ def multibody(x, w, params: Mapping[str, float], cables: str = "inelastic"):
     x : array (48,)  state x1 then x2 (ft, rad, ft/s, rad/s), paper Eqs. 33-35
     w : array (24,)  external wrenches per body: force at the c.g. in inertial axes (lb,
         gravity excluded), moment about the c.g. in body axes (ft lb)
-    params : mapping of parameter names (twinlift.params.defaults() gives them all)
+    params : mapping of parameter names (twinlift.model.params.defaults() gives them all)
     cables : "inelastic" (Eqs. 12, 19 differentiated twice) or "elastic" (Eq. 29)
     """
     _check_cables(cables)

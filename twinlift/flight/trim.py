@@ -5,7 +5,7 @@ z4), psi1 = psi2 = 0, cables c1 and c2 vertical, phi3 = theta3 = theta_t = phi4 
 psi3 = psi4 = -45 deg. Free directions that no force holds at rest are fixed there too: the
 load's yaw about its ball joint (psi4) and the bar's spin about its own axis (theta3). Given
 the helicopter attitudes, the helicopter c.g.s follow from the vertical cables and r_{i* i} =
-h_i k_i (twinlift.configuration.hover_state_expr). Solved: phi_i, theta_i and the four
+h_i k_i (twinlift.model.geometry.hover_state_expr). Solved: phi_i, theta_i and the four
 controls of each helicopter (12 unknowns) from the 12 acceleration components of the two
 helicopters, with CasADi's Newton rootfinder. With the helicopters at rest the bar and load
 hang at rest under them (the configuration is their static equilibrium), which the residual
@@ -40,9 +40,10 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from . import configuration, model, params as mb_params, signals, system
-from .aero import uh60
-from .errors import TrimError
+from ..model import geometry, equations, params as mb_params, system
+from .. import signals
+from ..aero import uh60
+from ..errors import TrimError
 
 DEG = math.pi / 180
 CONTROL_NAMES = signals.CONTROL_NAMES
@@ -151,7 +152,7 @@ def loaded_lengths(mb: dict, cables: str) -> dict:
         return dict(mb)
     geo = dict(mb)
     for _ in range(8):
-        T = configuration.static_tensions(geo)
+        T = geometry.static_tensions(geo)
         new = {f"l{i}": mb[f"l{i}"] + T[i - 1] / mb[f"k{i}"] for i in (1, 2, 3, 4)}
         done = max(abs(new[k] - geo[k]) for k in new) < 1e-12
         geo.update(new)
@@ -165,7 +166,7 @@ def _equations(plant: system.Plant):
     theta2, u); pg: the parameters with the loaded cable lengths, for the geometry; r4 the
     load position (ft), psi_bar the bar heading (rad). Kept in the compile cache as a
     serialized function (built once: about 0.6 s)."""
-    from . import compiled
+    from .. import compiled
 
     def build():
         f = system.functions(plant)
@@ -177,7 +178,7 @@ def _equations(plant: system.Plant):
         r4 = ca.SX.sym("r4", 3)
         psi_bar = ca.SX.sym("psi_bar")
         air = ca.DM.zeros(signals.NAIR)
-        x = configuration.hover_state_expr(y[:4], pg, (r4[0], r4[1], r4[2]), psi_bar)
+        x = geometry.hover_state_expr(y[:4], pg, (r4[0], r4[1], r4[2]), psi_bar)
         u = y[4:]
         z = f["rotor_state"](x, u, a, rho, air)
         x2dot, T = f["accel"](x, u, z, p, a, rho, air)
@@ -216,7 +217,7 @@ def _finite_params(mb: dict, rho: float) -> None:
 def trim(plant: system.Plant, mb: dict, rho: float, load_position=(0.0, 0.0, 0.0),
          psi_bar=-math.pi / 4, guess=None, tol: float = 1e-9, limits=None, aero=None,
          wind=None, velocity=(0.0, 0.0, 0.0), psi_heli=None) -> TwinTrim:
-    """The twin-lift trim. mb: multibody parameters (names of twinlift.params); rho
+    """The twin-lift trim. mb: multibody parameters (names of twinlift.model.params); rho
     slug/ft^3; aero: the aerodynamic data vector (default: the tables'); wind: the steady
     air input (system.still_air() layout, 36, ft/s); velocity: the common inertial velocity
     (ft/s). In still air at rest it is the Eq. 59 trim; otherwise the steady-flight trim.
@@ -317,7 +318,7 @@ def _steady_functions(plant: system.Plant):
     """(G, out) of the steady-flight trim: G(q, p, pg, a, rho, air, v, geo) -> (x2', dx2'/dq),
     out(...) -> (x, z, T, x2'); geo = (x4, y4, z4, psi3, psi1, psi2). Kept in the compile
     cache as serialized functions (structure only)."""
-    from . import compiled
+    from .. import compiled
 
     def build():
         f = system.functions(plant)
@@ -462,11 +463,12 @@ def settle_control_vector():
     action on x4 - xbar, y4 - ybar (K_I 0.005) and the headings (K_P 0.25, K_I 0.01), so the
     rest state has no steady error (engineering choice: the smallest gains that settle the
     h = 3.6 ft case of Table 2 within 1500 s)."""
-    from . import controller, mission
+    from ..control import feedback
+    from . import mission
 
-    KP = np.array(controller.TABLE3["K_P"], float)
-    KD = np.array(controller.TABLE3["K_D"], float)
-    KI = np.array(controller.TABLE3["K_I"], float)
+    KP = np.array(feedback.TABLE3["K_P"], float)
+    KD = np.array(feedback.TABLE3["K_D"], float)
+    KI = np.array(feedback.TABLE3["K_I"], float)
     KI[list(signals.LOAD_OFFSETS)] = 0.005
     KP[list(signals.HEADINGS)] = 0.25
     KI[list(signals.HEADINGS)] = 0.01
@@ -501,7 +503,7 @@ def settle(plant: system.Plant, mb: dict, rho: float, start: TwinTrim, ctrl_vect
     a = system.aero_vector() if aero is None else np.asarray(aero, float)
     plant.check(a)
     att0 = start.attitudes
-    x0 = configuration.hover_state(mb, attitudes=((att0[0], att0[1]), (att0[2], att0[3])),
+    x0 = geometry.hover_state(mb, attitudes=((att0[0], att0[1]), (att0[2], att0[3])),
                                    load_position=load_position, psi_bar=psi_bar)
     s = simulate.carried_state(plant, x0, start.u, a, rho)
     ref = TwinTrim(attitudes=start.attitudes, u=start.u, x=x0, z=start.z, T=start.T,
@@ -519,9 +521,9 @@ def settle(plant: system.Plant, mb: dict, rho: float, start: TwinTrim, ctrl_vect
         if t >= duration:
             break
         att = s[iatt]
-        target = configuration.hover_state(mb, attitudes=((att[0], att[1]), (att[2], att[3])),
+        target = geometry.hover_state(mb, attitudes=((att[0], att[1]), (att[2], att[3])),
                                            load_position=load_position, psi_bar=psi_bar)
-        y_hold = np.array(model.fn("outputs")(target[:signals.NX1])).ravel()
+        y_hold = np.array(equations.fn("outputs")(target[:signals.NX1])).ravel()
         y_hold[list(signals.HEADINGS)] = 0.0  # headings of Eq. 59
         cmds = np.vstack([np.repeat(y_hold[:, None], K, axis=1), np.zeros((2 * signals.NY, K))])
         before = np.r_[s[iatt], s[iu]]

@@ -1,7 +1,7 @@
 """Modes of the twin-lift linear model: eigenvalues, their figures and an automated name.
 
     from twinlift import linear, modes
-    lin = linear.linearize(mission, "outer")
+    lin = twin.linearize(mission, "outer")
     ml = modes.modes(lin)              # [Mode], slowest-decaying last
     print(modes.table(ml))             # markdown
     modes.find(ml, "load pendulum across")
@@ -20,7 +20,7 @@ across it and in height (dx, dy, dz of Eq. 50 resolved on the bar), the load's a
 bar's horizontal offsets from the helicopters' mid-point (the **load pendulum** along and
 across the bar; the bar's swing across), the helicopter attitudes and headings, the bar's
 yaw and spin and the load's tilt and yaw. Entries are scaled so that 1 ft ~ 1 deg (as
-twinlift.linearize does for one helicopter). The bar axis is the trim's (psi3; -45 deg in
+twinlift.linear.single does for one helicopter). The bar axis is the trim's (psi3; -45 deg in
 the paper's hover). Elastic cables add the four cable stretches (ft, group "cable stretch"),
 the dynamic rotor its states (groups "rotor inflow" and "rotor flapping"; an inflow ratio of
 0.01 and 1 deg of tip-path-plane tilt count as 1 ft).
@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import signals
+from .. import signals
 
 #: |lambda| (1/s) below which a root is neutral
 NEUTRAL = 1e-4
@@ -97,7 +97,7 @@ def coordinate_matrix(x0) -> np.ndarray:
     angles in degrees, about the state x0 (its bar heading)."""
     ix = {n: i for i, n in enumerate(signals.X1)}
     psi = float(x0[ix["psi3"]])
-    along = (-math.sin(psi), math.cos(psi))   # the bar's axis j3 (twinlift.configuration)
+    along = (-math.sin(psi), math.cos(psi))   # the bar's axis j3 (twinlift.model.geometry)
     across = (math.cos(psi), math.sin(psi))
 
     def horiz(weights, vec):
@@ -165,7 +165,7 @@ def _num(v):
 
 STRETCH = ("stretch1", "stretch2", "stretch3", "stretch4")
 #: the dynamic rotor's states as mode coordinates (signals.ROTOR_STATES), scaled as one
-#: helicopter's (twinlift.linearize.DYNAMIC_MODE_SCALE): an inflow ratio of 0.01 and 1 deg of
+#: helicopter's (twinlift.linear.single.DYNAMIC_MODE_SCALE): an inflow ratio of 0.01 and 1 deg of
 #: tip-path-plane tilt count as 1 ft
 ROTOR = signals.ROTOR_STATES
 ROTOR_SCALE = np.array([0.01 if n.startswith("lambda") else math.radians(1.0) for n in ROTOR])
@@ -248,8 +248,8 @@ def _stretch_rows(lin):
     "cable stretch"), from the constraint Jacobian (twinlift.linear.constraint_jacobian)."""
     if getattr(lin, "cables", "inelastic") != "elastic" or getattr(lin, "op", None) is None:
         return None
-    from . import linear
-    return linear.constraint_jacobian(lin.x0, lin.op.p)[:4, :signals.NX1]
+    from . import twin
+    return twin.constraint_jacobian(lin.x0, lin.op.p)[:4, :signals.NX1]
 
 
 def modes(lin, neutral: float = NEUTRAL) -> list:

@@ -22,8 +22,9 @@ import math
 
 import numpy as np
 
-from . import results, signals
-from .aero.frames import KT
+from ..io import results
+from .. import signals
+from ..aero.frames import KT
 
 HOLDS, FAILS, NOT_REACHED, NOT_APPLICABLE = "holds", "fails", "not reached", "not applicable"
 #: a mission must hold this long after its last move for its end to count as "steady state"
@@ -398,7 +399,7 @@ def _score(card, setup, flight, s) -> None:  # noqa: C901 - one claim after the 
     chk["D_sigma_min"] = _check(smin, "-", f"> {bound:g}", "the run-time check's bound "
                                 "(mission.failure.min_singular_value)", smin > bound)
     _disturbance_metrics(met, s, setup)
-    from . import ratings
+    from ..aero import ratings
     r = ratings.values()
     peak = max(met["power_peak_hp_1"], met["power_peak_hp_2"])
     chk["power_within_ratings"] = _check(

@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from . import model, signals
+from ..model import equations
+from .. import signals
 
 NY = signals.NY
 OUTPUT_NAMES = signals.OUTPUTS
@@ -38,19 +39,19 @@ def feedback_terms(x, M, r_tilde, S, y=None):
     y None: the paper's outputs (Eq. 50), y = C1 x1 (Eq. 51), with the generated
     grad_x1(E x2) of Eq. 52. y an expression of x1: outputs that need not be linear, with
     y' = J E x2 and y'' = d(J E x2)/dx1 E x2 + J E x2', J = dy/dx1 (CasADi derivatives)."""
-    x1, x2 = x[:model.NX1], x[model.NX1:]
-    E = model.fn("E")(x1)
+    x1, x2 = x[:equations.NX1], x[equations.NX1:]
+    E = equations.fn("E")(x1)
     Ex2 = ca.mtimes(E, x2)
     if y is None:
-        J = model.fn("C1")()["C1"]
+        J = equations.fn("C1")()["C1"]
         y = ca.mtimes(J, x1)
         ydot = ca.mtimes(J, Ex2)
-        curvature = ca.mtimes(J, ca.mtimes(model.fn("dEx2_dx1")(x1, x2), Ex2))
+        curvature = ca.mtimes(J, ca.mtimes(equations.fn("dEx2_dx1")(x1, x2), Ex2))
     else:
         J = ca.jacobian(y, x1)
         ydot = ca.mtimes(J, Ex2)
         curvature = ca.mtimes(ca.jacobian(ydot, x1), Ex2)
-    sol = model.solve(M, ca.horzcat(S, r_tilde))
+    sol = equations.solve(M, ca.horzcat(S, r_tilde))
     MS, Mr = sol[:, :S.shape[1]], sol[:, S.shape[1]]
     D = ca.mtimes(J, ca.mtimes(E, MS))
     fstar = curvature + ca.mtimes(J, ca.mtimes(E, Mr))
@@ -61,7 +62,7 @@ def hold_outputs(x1, p):
     """The Eq. 50 outputs with the helicopters' attachment points in place of their c.g.s
     (nonlinear in x1: r_i = r_i* + h_i k_i). The trim's hold loop uses them: holding these
     at the Eq. 59 values puts the cables exactly vertical whatever the attitudes."""
-    pts = model.fn("points")(x1, p)
+    pts = equations.fn("points")(x1, p)
     a1, a2 = pts[:, 0], pts[:, 1]
     abar = (a1 + a2) / 2
     ix = {n: k for k, n in enumerate(signals.X1)}

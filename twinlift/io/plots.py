@@ -109,7 +109,7 @@ def paper_figures(series, title: str = "", stopped: str | None = None) -> dict:
 
 def save(figures: dict, folder, fmt: str = "png", dpi: int = 110) -> list[str]:
     """Write each Figure as <folder>/<name>.<fmt>; returns the file names."""
-    from .errors import OutputError
+    from ..errors import OutputError
     from .results import os_cause
     names = []
     for name, f in figures.items():

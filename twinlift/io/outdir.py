@@ -33,7 +33,7 @@ import shutil
 import time
 from pathlib import Path
 
-from .errors import ConfigError, OutputError
+from ..errors import ConfigError, OutputError
 from .results import os_cause
 
 RECORD = ".twinlift-files.json"

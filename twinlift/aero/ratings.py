@@ -3,7 +3,7 @@ gross weight, hook. Runs are checked against them (a warning; a failure only on 
 
 from __future__ import annotations
 
-from . import tables
+from ..io import tables
 
 RESOURCE = "twinlift:data/ratings.yaml"
 

@@ -33,9 +33,9 @@ from dataclasses import asdict, dataclass, field
 import casadi as ca
 import numpy as np
 
-from twinlift.aero import controls, uh60
-from twinlift.errors import TrimError
-from twinlift.aero import frames as fr
+from ..aero import controls, uh60
+from ..errors import TrimError
+from ..aero import frames as fr
 
 EQUATIONS = ("X force", "Y force", "Z force", "L roll moment", "M pitch moment", "N yaw moment")
 """Names of the six trim equations (body axes at the c.g.; lb, lb, lb, ft lb, ft lb, ft lb)."""

@@ -11,7 +11,7 @@ y right, z down), body rates (rad/s), z-y-x Euler angles (rad). Inputs either th
 ``delta = (delta_c, delta_e, delta_a, delta_p)`` (in, TM-85890 senses: collective + up,
 longitudinal + aft, lateral + right, pedal + right) through ``u = L delta + b`` (paper Eq. 45,
 :func:`twinlift.aero.uh60.mixing`, without the rate cross-feeds and the pitch bias actuator, as in
-:mod:`twinlift.sas`).
+:mod:`twinlift.control.sas`).
 
 Equations (``J`` the inertia tensor with the product of inertia ``Ixz = int x z dm`` of TM-85890,
 tensor element ``-Ixz``)::
@@ -36,12 +36,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from twinlift.aero import frames as fr
+from ..aero import frames as fr
 
-from twinlift import sas as sas_law
-from twinlift.aero import uh60
-from twinlift.sas import GAIN_NAMES
-from twinlift.trim_single import TrimResult, trim_wrench
+from ..control import sas as sas_law
+from ..aero import uh60
+from ..control.sas import GAIN_NAMES
+from ..flight.trim_single import TrimResult, trim_wrench
 
 STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
 """State order of the linear model (ft/s, rad/s, rad)."""
@@ -161,7 +161,7 @@ class Linearization:
     ``A`` (9x9), ``B`` (9x4) numpy; ``inputs`` ``"blade"`` (``B`` per rad of blade angle) or
     ``"stick"`` (per inch); ``B_blade`` always per rad and ``B_stick = B_blade L`` per inch;
     ``x0`` trim state, ``u0`` trim blade angles (rad); ``L`` mixing (rad/in); ``trim`` the
-    :class:`~twinlift.trim_single.TrimResult`; ``f0`` = ``f(x0, u0)`` (should be ~0); ``P`` the
+    :class:`~twinlift.flight.trim_single.TrimResult`; ``f0`` = ``f(x0, u0)`` (should be ~0); ``P`` the
     UH-60 parameters used; ``force_ned`` (lb), ``point_body`` (ft) the external force.
     """
 
@@ -183,7 +183,7 @@ class Linearization:
 
 
 def trim_state(trim: TrimResult) -> tuple[np.ndarray, np.ndarray]:
-    """``(x0 (9), u0 (4, rad))`` of a trim from :func:`twinlift.trim_single.trim_wrench`.
+    """``(x0 (9), u0 (4, rad))`` of a trim from :func:`twinlift.flight.trim_single.trim_wrench`.
 
     Flight along the inertial x axis: ``psi = 0`` (bank mode) or ``-beta`` (sideslip mode),
     body velocity ``C_bn (V, 0, 0)``, rates zero.
@@ -218,7 +218,7 @@ def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.
         ``(delta_c, delta_e, delta_a, delta_p)``.
     trim : TrimResult, optional
         A trim to use instead of computing one with
-        :func:`~twinlift.trim_single.trim_wrench` (same ``P``, force and point).
+        :func:`~twinlift.flight.trim_single.trim_wrench` (same ``P``, force and point).
     mode : {"bank", "sideslip", "auto"}
         Trim mode passed to ``trim_wrench``.
     rotor_model : {"quasi_steady", "dynamic"}
@@ -259,9 +259,9 @@ def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.
 def sas_gain_matrix(gains) -> np.ndarray:
     """``K`` (4x9) with ``d_delta = K dx`` (in per state unit): paper Eq. 44 without the clip.
 
-    ``gains`` in the order :data:`twinlift.sas.GAIN_NAMES` = ``(K_w, K_q, K_theta, K_p, K_phi, K_r)``
+    ``gains`` in the order :data:`twinlift.control.sas.GAIN_NAMES` = ``(K_w, K_q, K_theta, K_p, K_phi, K_r)``
     (in/(ft/s), in/(rad/s), in/rad, in/(rad/s), in/rad, in/(rad/s)). Same law as
-    :func:`twinlift.sas.stick_perturbation`: ``d_delta_c = -K_w dw``, ``d_delta_e = -K_q dq -
+    :func:`twinlift.control.sas.stick_perturbation`: ``d_delta_c = -K_w dw``, ``d_delta_e = -K_q dq -
     K_theta dtheta``, ``d_delta_a = -K_p dp - K_phi dphi``, ``d_delta_p = -K_r dr``.
     """
     g = dict(zip(GAIN_NAMES, np.asarray(gains, dtype=float).ravel()))
@@ -431,10 +431,10 @@ SIGN_CHECK_RESPONSE = {"w": "w", "q": "q", "theta": "q", "p": "p", "phi": "p", "
 
 
 def sas_sign_check(lin: Linearization, gains, P=None) -> dict:
-    """Does each SAS term oppose its disturbance? Nonlinear check through :mod:`twinlift.sas`.
+    """Does each SAS term oppose its disturbance? Nonlinear check through :mod:`twinlift.control.sas`.
 
     For each SAS input ``s`` in ``w, q, theta, p, phi, r``: perturb the trim state by
-    ``+SIGN_CHECK_STEP[s]``, compute the SAS stick with :func:`twinlift.sas.stick_perturbation`
+    ``+SIGN_CHECK_STEP[s]``, compute the SAS stick with :func:`twinlift.control.sas.stick_perturbation`
     (only that gain non-zero, authority not reached), apply it as ``u0 + L d_delta`` and take the
     change of the nonlinear ``dx/dt`` (:func:`helicopter_rhs`) that the SAS input causes, in the
     component it must oppose (``dw/dt`` for ``w``, ``dq/dt`` for ``q`` and ``theta``, ``dp/dt`` for

@@ -8,12 +8,12 @@
     lin.A, lin.B, lin.C, lin.D                   # numpy arrays
     lin.save_mat("twinlift_outer.mat")           # scipy.io.savemat, for MATLAB
 
-**Model.** The continuous-time plant is the project's physical model (twinlift.system
+**Model.** The continuous-time plant is the project's physical model (twinlift.model.system
 ``xdot``: Eqs. 37-38 with the quasi-steady rotor state of Eq. 39 following the controls,
 the cables inelastic or elastic, the mean air the trim was computed in). Its Jacobians are
 CasADi's (exact), taken at the trim ``(x0, u0)`` of :meth:`twinlift.Mission.trim`. With
 ``system.rotor_model: dynamic`` the plant has each main rotor's Pitt-Peters inflow and
-tip-path plane as states too (twinlift.system ``rotor_dynamics`` and ``accel_h``;
+tip-path plane as states too (twinlift.model.system ``rotor_dynamics`` and ``accel_h``;
 ``signals.ROTOR_STATES``, after the basis' states), at rest at the trim (``rotor_rest``); the
 controller keeps its quasi-steady design model (that plant's quasi-steady limit,
 simulate.control_law), so its gains do not see them.
@@ -50,9 +50,9 @@ tensions (lb). All as perturbations from the trim.
 **Loops.** ``u = u0 + K_x dx + K_xi dxi + K_d d`` with ``d`` the input:
 
 * ``"bare"``: ``K_x = 0``, ``K_d = I``.
-* ``"sas"``: the SAS of Eq. 44 (twinlift.sas.u_in, the mission's gains; its authority clip
+* ``"sas"``: the SAS of Eq. 44 (twinlift.control.sas.u_in, the mission's gains; its authority clip
   is inactive for small perturbations).
-* ``"outer"``: the paper's controller (twinlift.simulate.control_law, the mission's design,
+* ``"outer"``: the paper's controller (twinlift.flight.simulate.control_law, the mission's design,
   gains and options) with the SAS, linearized as a **continuous closed loop**. The law
   takes the lagged control ``u(t - dt)`` (Eq. 41); in the continuous limit dt -> 0 that is
   ``u`` itself, so the law is an implicit function ``u = g(x, u, xi)`` and ``du = (I -
@@ -73,9 +73,12 @@ import casadi as ca
 import numpy as np
 from scipy.linalg import block_diag
 
-from . import commands, model, params as mb_params, sas, signals, simulate, system
-from .aero import uh60
-from .errors import ConfigError
+from ..control import commands, sas
+from ..model import equations, params as mb_params, system
+from .. import signals
+from ..flight import simulate
+from ..aero import uh60
+from ..errors import ConfigError
 
 LOOPS = ("bare", "sas", "outer")
 BASES = ("coordinates", "orthonormal")
@@ -125,7 +128,7 @@ def constraint_jacobian(x, p) -> np.ndarray:
     """d/dx of (g(x1), J(x1) x2) (8 x 48): the cable-length constraints and their rates."""
     xs = ca.SX.sym("x", signals.NX)
     x1, x2 = xs[:signals.NX1], xs[signals.NX1:]
-    c = ca.vertcat(model.fn("constraint")(x1, p), ca.mtimes(model.fn("J")(x1, p), x2))
+    c = ca.vertcat(equations.fn("constraint")(x1, p), ca.mtimes(equations.fn("J")(x1, p), x2))
     return _dense(ca.Function("dc", [xs], [ca.jacobian(c, xs)]), np.asarray(x, float))
 
 
@@ -232,7 +235,7 @@ def operating_point(mission) -> OperatingPoint:
     ctrl = setup.ctrl if setup is not None else m.control_vector(tr)
     air_p = np.asarray(tr.air, float)
     air_c = air_p.copy() if c.atmosphere.controller_knows == "mean" else np.zeros_like(air_p)
-    y0 = np.array(model.fn("outputs")(tr.x[:signals.NX1])).ravel()
+    y0 = np.array(equations.fn("outputs")(tr.x[:signals.NX1])).ravel()
     gen = commands.Commands([], y0, tr.velocity, c.mission.heading, c.mission.time_step_s)
     yc, ycd, ycdd = (np.asarray(v, float)[:, 0] for v in gen(np.array([0.0])))
     P, Pc = m.parameters, m.controller_parameters
@@ -276,11 +279,11 @@ def plant_function(op: OperatingPoint) -> ca.Function:
         xs, r = x[:signals.NX], x[signals.NX:]
         r_dot, z, hm = f["rotor_dynamics"](xs, u, r, op.a, op.rho, op.air_plant)
         x2dot, T, _, _ = f["accel_h"](xs, u, z, hm, op.p, op.a, op.rho, op.air_plant)
-        x1dot = ca.mtimes(model.fn("E")(xs[:signals.NX1]), xs[signals.NX1:])
+        x1dot = ca.mtimes(equations.fn("E")(xs[:signals.NX1]), xs[signals.NX1:])
         xd = ca.vertcat(x1dot, x2dot, r_dot)
     else:
         xd, T, _ = f["xdot"](x, u, op.p, op.a, op.rho, op.air_plant)
-    y = ca.vertcat(model.fn("outputs")(x[:signals.NX1]), T)
+    y = ca.vertcat(equations.fn("outputs")(x[:signals.NX1]), T)
     return ca.Function("plant", [x, u], [xd, y], ["x", "u"], ["xdot", "y"])
 
 
@@ -290,7 +293,7 @@ def _state0(op: OperatingPoint) -> np.ndarray:
 
 
 def sas_function(op: OperatingPoint) -> ca.Function:
-    """x -> u_in (8, rad): the SAS of Eq. 44 about the trim (twinlift.sas)."""
+    """x -> u_in (8, rad): the SAS of Eq. 44 about the trim (twinlift.control.sas)."""
     x = ca.MX.sym("x", signals.NX)
     k = signals.CTRL.unpack(op.ctrl)
     R = system.body_rotations(x[:signals.NX1])
@@ -302,7 +305,7 @@ def sas_function(op: OperatingPoint) -> ca.Function:
 
 def law_function(op: OperatingPoint) -> ca.Function:
     """(x, u_prev, xi (14)) -> u (8, rad): the paper's controller with the SAS
-    (twinlift.simulate.control_law) at the trim's command, air and parameters."""
+    (twinlift.flight.simulate.control_law) at the trim's command, air and parameters."""
     law = simulate.control_law(op.design, "paper", rotor_model=op.rotor_model)
     x, up, xi = ca.MX.sym("x", signals.NX), ca.MX.sym("u_prev", signals.NU), ca.MX.sym("xi", signals.NY)
     u = law(x, up, xi, op.cmd, op.air_controller, op.pc, op.a, op.rho, op.ctrl)[0]
@@ -546,7 +549,7 @@ class NonlinearLoop:
         xn = x + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
         xin = xi + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
         if op.cables == "inelastic":
-            xn = model.projection_function()(xn, op.p)
+            xn = equations.projection_function()(xn, op.p)
         s = ca.vertcat(x, xi)
         step = ca.Function("rk4", [s, d], [ca.vertcat(xn, xin), k1[2]])
         self._step = step
@@ -562,7 +565,7 @@ class NonlinearLoop:
             self._maps[K] = self._step.mapaccum("steps", K)
         x0 = self.op.x0 + np.asarray(dx0, float)
         if self.op.cables == "inelastic":
-            x0 = np.array(model.projection_function()(x0, self.op.p)).ravel()
+            x0 = np.array(equations.projection_function()(x0, self.op.p)).ravel()
         xi0 = np.zeros(self._n_xi) if xi0 is None else np.asarray(xi0, float)
         S, Y = self._maps[K](np.r_[x0, xi0], d)
         S = np.hstack([np.r_[x0, xi0][:, None], np.array(S)])
@@ -598,7 +601,7 @@ class StepLinearization:
     ``s_{k+1} = Phi s_k + Gamma d_k`` on s = (q (tangent-space states), u_prev (8), xi of
     the outputs with K_I != 0), d the blade-angle input added to the law's control.
 
-    The step (twinlift.simulate.step_function, CasADi's VM: the same expressions as the
+    The step (twinlift.flight.simulate.step_function, CasADi's VM: the same expressions as the
     compiled one) is differentiated exactly; its projection onto the cable constraints
     makes the x part of Phi land in the tangent space, so ``Phi_r = L Phi T``.
     eigenvalues(): z of Phi_r; continuous(): log(z) / dt, the continuous-time equivalents

@@ -16,7 +16,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from . import model, params as _params
+from . import equations, params as _params
 
 
 def bridle_offsets(params: Mapping[str, float]) -> tuple[float, float]:
@@ -52,7 +52,7 @@ def hover_state_expr(att, p, load_position=(0.0, 0.0, 0.0), psi_bar=-math.pi / 4
                     x4, y4, z4, 0, 0, psi_bar)
     x1[3:6] = angles[0]
     x1[9:12] = angles[1]
-    R = model.fn("rotations")(x1)
+    R = equations.fn("rotations")(x1)
     for i in range(2):
         att_pt = ends[i] - ca.vertcat(0, 0, get[f"l{i + 1}"])
         x1[6 * i:6 * i + 3] = att_pt - get[f"h{i + 1}"] * R[3 * i:3 * i + 3, 2]

@@ -14,7 +14,7 @@ from importlib import resources
 
 import yaml
 
-from .errors import UnknownNameError, suggest
+from ..errors import UnknownNameError, suggest
 
 
 @functools.lru_cache(maxsize=None)
