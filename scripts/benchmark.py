@@ -121,9 +121,9 @@ def section_paper(args, R):
     import twinlift as tl
     m = tl.Mission.from_yaml(MISSION, shortened(end))
     setup = m.prepare()
-    from twinlift.flight import mission
-    fused = best(mission.fly(setup).wall_seconds for _ in range(args.repeat * 2))
-    steps = best(mission.fly(setup, path="steps").wall_seconds for _ in range(max(1, args.repeat // 2)))
+    from twinlift.flight import fly
+    fused = best(fly.fly(setup).wall_seconds for _ in range(args.repeat * 2))
+    steps = best(fly.fly(setup, path="steps").wall_seconds for _ in range(max(1, args.repeat // 2)))
     n = setup.n_steps
     line("flight, fast path (fused chunks of 400 steps)", s(fused), f"{end / fused:.0f}x real time, "
          f"{n / fused:,.0f} steps/s")
@@ -211,7 +211,7 @@ def section_numbers(args, R):
 
     import twinlift as tl
     from twinlift import compiled
-    from twinlift.flight import mission, simulate
+    from twinlift.flight import fly, mission, simulate
     m = tl.Mission.from_yaml(MISSION, shortened(end))
     setup = m.prepare()
     parts = simulate.step_parts(setup.plant)
@@ -234,10 +234,10 @@ def section_numbers(args, R):
     for k in range(args.repeat * 4):
         pair = [(t_in, setup), (t_f, setup_f)]
         for out, st in (pair if k % 2 == 0 else pair[::-1]):
-            out.append(mission.fly(st).wall_seconds)
+            out.append(fly.fly(st).wall_seconds)
     ratios = [x / y for x, y in zip(t_in, t_f)]
     q1, median, q3 = statistics.quantiles(ratios, n=4)
-    a, b = mission.fly(setup), mission.fly(setup_f)
+    a, b = fly.fly(setup), fly.fly(setup_f)
     diff = float(np.abs(a.data - b.data).max())
     line("flight, the data as run-time inputs (the default)", s(best(t_in)))
     line("flight, the data folded into the compiled code as constants", s(best(t_f)),
@@ -273,7 +273,7 @@ def section_recipe(args, R):
 def section_campaign(args, R):
     print("\n6. Campaigns on the embedded Dask cluster (the paper's mission, 112 s)")
     try:
-        from twinlift.campaign import benchmark_throughput
+        from twinlift.campaign.bench import benchmark_throughput
     except ImportError:
         line("twinlift.campaign", "not available")
         return
@@ -297,13 +297,13 @@ def section_plants(args, R):
     end = 10 if args.quick else 112
     print(f"\n7. The plants of issue 17: {end} s of the paper's mission, flights interleaved in one process")
     import twinlift as tl
-    from twinlift.flight import mission
+    from twinlift.flight import fly
     setups = {k: tl.Mission.from_yaml(MISSION, [*shortened(end), *sets]).prepare()
               for k, sets in plant_variants().items()}
     times = {k: [] for k in setups}
     for _ in range(args.repeat):
         for k, setup in setups.items():
-            times[k].append(mission.fly(setup).wall_seconds)
+            times[k].append(fly.fly(setup).wall_seconds)
     base = best(times[next(iter(setups))])
     for k, v in times.items():
         line(f"flight, {k}", s(best(v)), f"{best(v) / base:.2f} x the paper's")

@@ -4,8 +4,8 @@ rootfinder.
 
 Trims: twinlift.flight.trim.trim (Eq. 59, two UH-60As of 16,400 lb, parameters of
 twinlift/data/parameters.yaml, sea level); the paper's Table 2 from twinlift/data/references.yaml.
-The settle method (twinlift.flight.trim.settle) flies the closed loop from the h = 0 trim with the
-hold-loop gains of twinlift.flight.trim.settle_control_vector for up to 1500 s. Prints only;
+The settle method (twinlift.flight.settle.settle) flies the closed loop from the h = 0 trim with the
+hold-loop gains of twinlift.flight.settle.settle_control_vector for up to 1500 s. Prints only;
 writes no files.
 
     .venv/bin/python scripts/twin_trim_tables.py [--no-settle]     (a few seconds)
@@ -28,9 +28,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from twinlift.model import params, system
-from twinlift.analysis import references
-from twinlift.flight import trim  # noqa: E402
+from twinlift.model import params, system  # noqa: E402
+from twinlift.analysis import references  # noqa: E402
+from twinlift.flight import settle, trim  # noqa: E402
 
 RHO = 0.0023769   # slug/ft^3, sea level (the mission files' system.air_density_slug_ft3)
 G = 32.174        # ft/s^2 (parameters.yaml g)
@@ -86,7 +86,7 @@ def main(argv=None) -> int:
 
     if not args.no_settle:
         t0 = time.perf_counter()
-        r = trim.settle(plant, P, RHO, trims[0.0], trim.settle_control_vector(),
+        r = settle.settle(plant, P, RHO, trims[0.0], settle.settle_control_vector(),
                         duration=QUICK_SETTLE_S if args.quick else SETTLE_S)
         ref = trims[3.6]
         diff = np.degrees(np.r_[r.attitudes - ref.attitudes, r.u - ref.u])

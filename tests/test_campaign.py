@@ -532,7 +532,7 @@ def test_throughput_benchmark_flies_every_sample_and_reports_its_ratios():
     (scripts/benchmark.py, section campaign). Speed is not asserted here (a figure of a
     shared machine, measured by the benchmark, never a timed test): this checks that it
     flies every sample with 1 and 2 workers and reports consistent ratios."""
-    from twinlift.campaign import benchmark_throughput
+    from twinlift.campaign.bench import benchmark_throughput
     lines = []
     r = benchmark_throughput(PAPER, samples=8, line=lambda *a: lines.append(a))
     w1, w2 = r["workers"][1], r["workers"][2]

@@ -5,8 +5,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from twinlift.control import commands, feedback
-from twinlift.flight import mission, simulate, trim
+from twinlift.control import commands, feedback, gains
+from twinlift.flight import simulate, trim
 from twinlift import model, signals
 from twinlift.model import params, system
 from twinlift.aero import uh60
@@ -22,7 +22,7 @@ def setup():
     P = params.defaults()
     tr = trim.trim(plant, P, RHO)
     lo, hi = uh60.control_limits(uh60.load_params())
-    c = mission.control_vector(tr, limits=(lo - 1.0, hi + 1.0))  # no clipping here
+    c = gains.control_vector(tr, limits=(lo - 1.0, hi + 1.0))  # no clipping here
     return plant, P, tr, c
 
 

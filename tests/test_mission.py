@@ -12,7 +12,7 @@ import pytest
 
 from conftest import BIN, EX
 from twinlift import ConfigError, Mission, TrimError
-from twinlift.flight import mission, simulate
+from twinlift.flight import fly, mission, simulate
 from twinlift.io import results
 from twinlift.cli import sim
 from twinlift.cli import trim as trim_cli
@@ -196,8 +196,8 @@ def test_twinlift_trim_refuses_controls_beyond_limits(capsys):
 
 def test_fused_and_step_by_step_paths_agree(lift_mission):
     setup = lift_mission.prepare()
-    a = mission.fly(setup, path="fused")
-    b = mission.fly(setup, path="steps")
+    a = fly.fly(setup, path="fused")
+    b = fly.fly(setup, path="steps")
     assert a.complete and b.complete and a.steps == b.steps == 800
     np.testing.assert_allclose(a.data, b.data, rtol=0, atol=1e-9)
 
@@ -214,11 +214,11 @@ def test_the_compiled_step_computes_its_run_constants_from_the_runs_data(lift_mi
     assert setup.stepper.par is not None and setup.stepper.par.size1_out(0) > 500
     vm = mission.Setup(**{**setup.__dict__, "stepper": simulate.Stepper(setup.plant, jit=False)})
     assert vm.stepper.par is None
-    a, b = mission.fly(setup), mission.fly(vm)
+    a, b = fly.fly(setup), fly.fly(vm)
     assert a.complete and b.complete and a.steps == b.steps == 480
     np.testing.assert_allclose(a.data, b.data, rtol=0, atol=1e-8)
     if sets:  # the data reach the flight: not the mission's own
-        base = mission.fly(lift_mission.with_overrides({"mission.end_time_s": 6.0}).prepare())
+        base = fly.fly(lift_mission.with_overrides({"mission.end_time_s": 6.0}).prepare())
         assert np.abs(base.data - a.data).max() > 1e-3
 
 
@@ -387,7 +387,7 @@ def test_the_dynamic_rotor_plant_starts_at_rest_in_the_trim():
                                                           "mission.end_time_s=2"])
         setup = m.prepare(jit=False)
         assert setup.plant.dynamic == (rm == "dynamic")
-        flight = mission.fly(setup)
+        flight = fly.fly(setup)
         assert flight.complete
         cols = list(results.columns())
         for c in ("phi1", "theta1", "phi2", "theta2", "x4", "y4", "z4"):

@@ -1,4 +1,4 @@
-"""Run-time failures (twinlift.flight.mission._check) and trim failures, forced on purpose.
+"""Run-time failures (twinlift.flight.monitor) and trim failures, forced on purpose.
 
 A run that leaves the conditions the model is valid for stops at the first offending step
 with exit status 4 and one line naming the time and the cause; timeseries.csv (up to and
@@ -150,11 +150,11 @@ def test_non_finite_state(tmp_path):
     """A load with (almost) no roll inertia blows the closed loop up within a few steps. The
     value lies outside the parameters' validated range, so it is put into the prepared
     set-up directly: the run-time check must still catch what validation cannot foresee."""
-    from twinlift.flight import mission
+    from twinlift.flight.fly import fly as fly_setup
     from twinlift import signals
     setup = _prepared(HOLD, tmp_path)
     setup.p[signals.PARAMS.index("Ixx4")] = 1e-30
-    flight = mission.fly(setup)
+    flight = fly_setup(setup)
     assert not flight.complete and flight.failure.kind == "non_finite"
     assert re.fullmatch(r"non-finite state or control \(the closed loop diverged\): .+", flight.failure.cause)
     states = flight.data[:, 1:1 + signals.NX]
@@ -165,11 +165,11 @@ def test_non_finite_state(tmp_path):
 
 def test_non_finite_D_of_the_controller_model(tmp_path):
     """A controller model with a weightless helicopter: D is not finite (used to crash in the SVD)."""
-    from twinlift.flight import mission
+    from twinlift.flight.fly import fly as fly_setup
     from twinlift import signals
     setup = _prepared(HOLD, tmp_path)
     setup.pc[signals.PARAMS.index("m1")] = 1e-308
-    flight = mission.fly(setup)
+    flight = fly_setup(setup)
     assert flight.failure.kind == "non_finite" and flight.failure.cause.endswith("D")
 
 

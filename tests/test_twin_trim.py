@@ -11,7 +11,7 @@ import pytest
 from twinlift import model
 from twinlift.model import geometry, params, system
 from twinlift.analysis import references
-from twinlift.flight import trim
+from twinlift.flight import settle, trim
 from twinlift.cli import trim as trim_cli
 
 RHO = 0.0023769
@@ -85,7 +85,7 @@ def test_moving_the_attachment_point_moves_the_trim_like_the_paper(trims):
 def test_settle_method_reaches_the_rootfinder_trim(plant, P, trims):
     """The paper's method for h = 3.6 ft (start from the h = 0 trim, let the closed loop
     come to rest) lands on the rootfinder's trim within 0.01 deg."""
-    r = trim.settle(plant, P, RHO, trims[0.0], trim.settle_control_vector(), duration=1500.0)
+    r = settle.settle(plant, P, RHO, trims[0.0], settle.settle_control_vector(), duration=1500.0)
     ref = trims[3.6]
     # it started away from the answer ...
     assert np.abs(np.degrees(trims[0.0].attitudes - ref.attitudes)).max() > 0.3

@@ -191,8 +191,9 @@ def _cpu_id() -> str:
 _NOT_IN_FUNCTIONS = {"cli", "config", "campaign", "data", "io", "analysis", "linear",
                      "__init__.py", "version.py", "errors.py",
                      "model/params.py", "aero/ratings.py", "air/atmosphere.py",
-                     "control/commands.py", "control/routes.py", "control/sas_gains.py",
-                     "flight/trim.py", "flight/trim_single.py", "flight/mission.py", "flight/run.py"}
+                     "control/commands.py", "control/routes.py", "control/sas_gains.py", "control/gains.py",
+                     "flight/trim.py", "flight/settle.py", "flight/trim_single.py", "flight/mission.py",
+                     "flight/monitor.py", "flight/fly.py", "flight/run.py"}
 _SOURCE_KEY: dict = {}
 
 

@@ -17,7 +17,8 @@ sampling (grids, random and Latin-hypercube draws), worker (one sample: trim, pr
 fly, score; what a worker process keeps between samples), execution (the embedded or an
 existing Dask cluster, submission, collection, signals, progress), journal (the locked
 output folder, appended to as samples finish, resumable), report (runs.parquet, the
-table, the figures), bench (throughput). docs/campaigns.md explains them with examples.
+table, the figures), bench (throughput against the ideal, for scripts/benchmark.py).
+docs/campaigns.md explains them with examples.
 
 Files in DIR: runs.parquet, campaign.json (provenance: versions, the campaign and the
 mission as loaded, the command line, the sample table, start and end time, the
@@ -41,7 +42,7 @@ from .execution import ClusterError, Progress, StopFlag, _check_not_bootstrappin
 from .spec import CampaignFile, load as load_spec, parse as parse_spec
 from .worker import document_key
 
-__all__ = ["Campaign", "CampaignResult", "CampaignFile", "ClusterError", "benchmark_throughput"]
+__all__ = ["Campaign", "CampaignResult", "CampaignFile", "ClusterError"]
 
 #: runs.parquet is rewritten from the journal this often while a campaign runs (s)
 REWRITE_INTERVAL_S = 30.0
@@ -484,10 +485,3 @@ class Campaign:
                                         "duplicates_in_journal": folder.duplicates})
         return CampaignResult(out=folder.path, runs=df, stats=stats, table=table, status=meta.get("status", ""),
                               files=files, timing=meta.get("timing", {}), cluster=meta.get("cluster", {}))
-
-
-def benchmark_throughput(mission_path, samples: int = 16, line=None, workers=(1, 2)) -> dict:
-    """Samples per minute of a mission on the embedded cluster (scripts/benchmark.py,
-    section "campaign"); see twinlift.campaign.bench."""
-    from .bench import benchmark_throughput as _bt
-    return _bt(mission_path, samples=samples, line=line, workers=workers)

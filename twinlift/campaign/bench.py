@@ -38,7 +38,7 @@ def benchmark_throughput(mission_path, samples: int = 16, line=None, workers=(1,
     speedup (the largest count against the smallest) and pct_of_ideal (the largest count
     against cores / single_sample_s).
     """
-    from .. import Mission
+    from ..flight.mission import Mission
     from . import Campaign
     from .execution import default_workers
     line = line or _line

@@ -1,4 +1,5 @@
-"""Routes: waypoints turned into the quintic segments the command generator flies.
+"""Routes: waypoints turned into the quintic segments the command generator flies; and
+all the segments of a flight plan (its own segments and its route's legs).
 
 Each leg between two waypoints is a straight line flown as one quintic in time (Eq. 62's
 shape) on xbar and ybar together, and on the load height, so the velocity and
@@ -20,6 +21,7 @@ from __future__ import annotations
 import math
 
 from ..aero.frames import DEG, KT
+from ..signals import CHANNELS
 from .commands import Segment
 
 #: peak speed, acceleration and jerk of the normalized quintic (per unit distance and time)
@@ -62,3 +64,18 @@ def route_segments(route) -> tuple[list[Segment], float]:
             hold = max(hold, Tt)
         t += hold
     return segs, t
+
+
+def plan_segments(plan) -> list[Segment]:
+    """The segments of a flight plan (a mission file's ``mission`` section,
+    config.schema.FlightPlan) as quintic moves: its segments, whose targets are relative to
+    the start, as changes (ft, and rad for the heading channel), then the route's legs."""
+    last = {ch: 0.0 for ch in (*CHANNELS, "heading")}
+    out = []
+    for s in sorted(plan.segments, key=lambda s: s.start_s):
+        scale = DEG if s.channel == "heading" else 1.0
+        out.append(Segment(s.channel, s.start_s, s.duration_s, (s.target - last[s.channel]) * scale))
+        last[s.channel] = s.target
+    if plan.route is not None:
+        out += route_segments(plan.route)[0]
+    return out

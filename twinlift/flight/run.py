@@ -177,7 +177,8 @@ class Run:
         HTML file that works offline. path: write it there and return the Path; None:
         return the page's HTML text."""
         from ..io import view
-        data = view.build(self.series, self.summary, cfg=self.mission.config, title=Path(self.mission.source).stem)
+        data = view.build(self.series, self.summary, cfg=self.mission.config, title=Path(self.mission.source).stem,
+                          segments=self.setup.segments)
         if path is None:
             return view.page_html(data)
         return view.write_html(data, path)

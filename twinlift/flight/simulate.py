@@ -80,13 +80,6 @@ def carried_state(plant: system.Plant, x, u, a, rho, air_plant=None) -> np.ndarr
     return np.r_[np.asarray(x, float), np.asarray(u, float), np.zeros(signals.NY), r]
 
 
-def pack_ctrl(**parts) -> np.ndarray:
-    """The control-parameter vector (signals.CTRL); weights default to 1 (Eq. 57)."""
-    parts.setdefault("weights", np.ones(signals.NY))
-    parts.setdefault("swing", np.zeros(2))
-    return signals.CTRL.pack(**parts)
-
-
 def split_outputs(out: np.ndarray) -> dict:
     """Per-step output rows (NOUT x K) -> {name: array (size x K)}."""
     return signals.STEP_OUT.split(out)

@@ -307,21 +307,21 @@ def _tension_colors() -> list:
     return [[round(float(c), 4) for c in cmap(a + (b - a) * k / (n - 1))[:3]] for k in range(n)]
 
 
-def _commanded_path(series_t, cmd_flown, cfg, t_end_planned, fps) -> np.ndarray:
+def _commanded_path(series_t, cmd_flown, segments, t_end_planned, fps) -> np.ndarray:
     """The commanded load path (page coordinates) at frame spacing: the series' commands
     over the flown part and, when the run stopped early, the mission's segments beyond it
-    (the unflown commands: offset and steady velocity of the flown ones carried on)."""
-    if cfg is None or t_end_planned <= series_t[-1] + 1e-6:
+    (the unflown commands: offset and steady velocity of the flown ones carried on).
+    segments: the mission's command segments (control.commands.Segment), or None when
+    they are not known."""
+    if segments is None or t_end_planned <= series_t[-1] + 1e-6:
         return cmd_flown
     try:
         from ..control import commands
-        from ..flight.mission import Mission
-        segs = Mission(cfg, "<summary>").segments()
         t_more = frame_times(series_t[-1], t_end_planned, fps)[1:]
         if t_more.size == 0:
             return cmd_flown
-        disp = {ch: commands.channel_commands(t_more, segs, ch)[0] for ch in ("xbar", "ybar", "height")}
-        disp_last = {ch: float(commands.channel_commands(np.array([series_t[-1]]), segs, ch)[0][0])
+        disp = {ch: commands.channel_commands(t_more, segments, ch)[0] for ch in ("xbar", "ybar", "height")}
+        disp_last = {ch: float(commands.channel_commands(np.array([series_t[-1]]), segments, ch)[0][0])
                      for ch in ("xbar", "ybar", "height")}
         last = cmd_flown[-1]
         more = np.column_stack([last[0] + disp["xbar"] - disp_last["xbar"],
@@ -332,11 +332,24 @@ def _commanded_path(series_t, cmd_flown, cfg, t_end_planned, fps) -> np.ndarray:
         return cmd_flown
 
 
-def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = FPS) -> dict:
+def _plan_segments(cfg) -> list | None:
+    """The command segments of a mission file's flight plan (None if they cannot be made:
+    the unflown path is a nicety)."""
+    try:
+        from ..control import routes
+        return routes.plan_segments(cfg.mission)
+    except Exception:  # noqa: BLE001
+        return None
+
+
+def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = FPS, segments=None) -> dict:
     """The page's data of a run (a JSON-ready dict; arrays as base64 float32).
 
     series: the run's DataFrame (results.columns(), edge units: deg, ft with z down, lb);
-    summary: its summary.json; cfg: the MissionFile (else read from summary["provenance"]).
+    summary: its summary.json; cfg: the MissionFile (else read from summary["provenance"]);
+    segments: the mission's command segments (a run's Setup.segments; else those of cfg's
+    flight plan, control.routes.plan_segments), for the commanded path beyond a stopped
+    run's end.
 
     Layout (docs/view.md): "format", "title", "complete", "stopped" (summary's cause, kind,
     time_s, or None), "fps", "frames", "t_start", "t_end", "end_time_s" (planned),
@@ -377,7 +390,9 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
     cmd_flown = np.column_stack([c["yc_xbar"] + c["yc_x4_minus_xbar"], -c["yc_z4"],
                                  c["yc_ybar"] + c["yc_y4_minus_ybar"]])
     end_planned = float(cfg.mission.end_time_s) if cfg is not None else float(t[-1])
-    cmd = _commanded_path(t, cmd_flown, cfg, end_planned, fps)
+    if segments is None and cfg is not None:
+        segments = _plan_segments(cfg)
+    cmd = _commanded_path(t, cmd_flown, segments, end_planned, fps)
 
     # ground, grid, tension scale
     allpts = np.vstack([pos.reshape(-1, 3), cmd])

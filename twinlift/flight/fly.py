@@ -1,0 +1,119 @@
+"""The chunk loop of a flight: a prepared mission flown step by step on the compiled step.
+
+fly(setup) flies a twinlift.flight.mission.Setup chunk by chunk (the fused path by
+default), streaming rows to sinks, checking each chunk for the run-time failures of
+twinlift.flight.monitor, and returns a Flight (the series, complete or not, the failure).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import signals
+from ..errors import RunFailure
+from ..io import results
+from . import simulate
+from .monitor import Monitor, singular_values
+
+
+@dataclass
+class Flight:
+    data: np.ndarray           # the series, steps x columns (results.columns())
+    complete: bool
+    failure: RunFailure | None = None
+    interrupted: str | None = None
+    wall_seconds: float = 0.0
+    steps: int = 0
+    final_state: np.ndarray | None = None
+    extras: dict = field(default_factory=dict)
+
+    def column(self, name: str) -> np.ndarray:
+        from ..io.results import columns
+        return self.data[:, columns().index(name)]
+
+
+
+def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> Flight:
+    """Fly a prepared mission (a twinlift.flight.mission.Setup, from Mission.prepare).
+    sinks: objects with write(rows) (e.g. results.CsvWriter), fed each chunk's rows;
+    progress(t, t_end); stop_flag(): a reason string to stop (interrupt) or None.
+
+    The series has a row per step (the state at the step's start, the control applied over
+    it) and, when the run is complete or interrupted, a last row with the state it ended in
+    and the control the controller would apply there: a 112-s mission at 0.0125 s has 8,961
+    rows, from t = 0 to t = 112 s."""
+    st = setup.stepper
+    K = st.chunk
+    ncols = len(results.columns())
+    data = np.empty((setup.n_steps + 1, ncols))  # preallocated: no copy at the end
+    s = simulate.carried_state(st.plant, setup.trim.x, setup.trim.u, setup.a, setup.rho,
+                               setup.air(np.zeros(1))[signals.AIR.slice("plant"), 0])
+    gen = setup.command_generator()
+    monitor = Monitor(setup)
+    t0 = time.perf_counter()
+    failure, interrupted = None, None
+    done = 0
+    m4 = setup.P["m4"]
+    run = st.run_fused if path == "fused" else st.run_steps
+    const = setup.constants()
+    st.plant.check(setup.a, "the plant's aerodynamic data (setup.a)")
+    st.plant.check(setup.ac, "the controller's aerodynamic data (setup.ac)")
+    last_good, t_good = s[:signals.NX].copy(), 0.0  # the trim: good by construction
+    rows = 0
+
+    def chunk(s, t, final=False):
+        yc, ycd, ycdd = gen(t)
+        airs = setup.air(t)
+        S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, *const)
+        out = simulate.split_outputs(OUT)
+        out["sigma_min"], out["rank_D"] = singular_values(out["D"])
+        X = np.hstack([s[:, None], S[:, :-1]])  # the state at the start of each step
+        return S, out, X, airs, yc
+
+    while done < setup.n_steps:
+        n = min(K, setup.n_steps - done)
+        t = (done + np.arange(n)) * setup.dt
+        S, out, X, airs, yc = chunk(s, t)
+        first, cause, kind = monitor.check(t, X, out, yc)
+        if first is not None:
+            n = first + 1  # keep the offending step: it shows the problem
+            X, t, airs = X[:, :n], t[:n], airs[:, :n]
+            out = {k: v[..., :n] for k, v in out.items()}
+            yc = yc[:, :n]
+        block = results.rows(t, X, out, yc, setup.trim.u, m4, airs)
+        for sink in sinks:
+            sink.write(block)
+        data[rows:rows + block.shape[0]] = block
+        rows += block.shape[0]
+        done += n
+        if first is not None:
+            if first > 0:
+                last_good, t_good = X[:signals.NX, first - 1], float(t[first - 1])
+            failure = RunFailure(cause, float(t[-1]), last_good, kind, t_good)
+            break
+        last_good, t_good = X[:signals.NX, -1], float(t[-1])
+        s = S[:, n - 1]
+        if progress is not None:
+            progress(done * setup.dt, setup.n_steps * setup.dt)
+        if stop_flag is not None and done < setup.n_steps:
+            interrupted = stop_flag()
+            if interrupted:
+                break
+    if failure is None:
+        if not np.all(np.isfinite(s[:signals.NX])):
+            failure = RunFailure("non-finite state at the end of the last step (the closed loop diverged)",
+                                 done * setup.dt, last_good, "non_finite", t_good)
+        else:  # the last row: the state the run ended in (t_end, or the interruption)
+            t = np.array([done * setup.dt])
+            _, out, X, airs, yc = chunk(s, t, final=True)
+            block = results.rows(t, X, out, yc, setup.trim.u, m4, airs)
+            for sink in sinks:
+                sink.write(block)
+            data[rows:rows + 1] = block
+            rows += 1
+    return Flight(data=data[:rows], complete=failure is None and not interrupted, failure=failure,
+                  interrupted=interrupted, wall_seconds=time.perf_counter() - t0, steps=done,
+                  final_state=s)
