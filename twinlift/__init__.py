@@ -19,9 +19,12 @@ Units inside the package are the paper's: ft, slug, s, lb, rad; z points down. D
 knots and height-up appear only at the user's edge (mission files, CLI output, CSV, plots).
 """
 
+from . import _legacy
 from .errors import (ConfigError, InstallationError, Interrupted, OutputError, RunFailure, TrimError,
                      TwinliftError, UnknownNameError)
 from .version import __version__
+
+_legacy.install()  # the flat layout's documented import paths (twinlift.params, ...)
 
 
 def __getattr__(name):

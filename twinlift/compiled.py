@@ -189,7 +189,7 @@ def _cpu_id() -> str:
 #: depends on (files, results, the user, the trims, the linear models): editing them does
 #: not invalidate compiled code
 _NOT_IN_FUNCTIONS = {"cli", "config", "campaign", "data", "io", "analysis", "linear",
-                     "__init__.py", "version.py", "errors.py",
+                     "__init__.py", "_legacy.py", "version.py", "errors.py",
                      "model/params.py", "aero/ratings.py", "air/atmosphere.py",
                      "control/commands.py", "control/routes.py", "control/sas_gains.py", "control/gains.py",
                      "flight/trim.py", "flight/settle.py", "flight/trim_single.py", "flight/mission.py",
