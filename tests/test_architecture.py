@@ -1,5 +1,6 @@
-"""The package's shape: its import graph has no cycle, the flat layout's documented import
-paths still give the modules that do their jobs now, and `import twinlift` stays light.
+"""The package's shape: its import graph has no cycle, docs/architecture.md names the modules
+that exist (all of them), the flat layout's documented import paths still give the modules
+that do their jobs now, and `import twinlift` stays light.
 
 The graph is read from the sources with ast, module-level and function-level imports alike
 (an import inside a function is a dependency all the same: it fails, or loops, the first
@@ -20,6 +21,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "twinlift"
+ARCHITECTURE = ROOT / "docs" / "architecture.md"
 
 
 def module_files(package: Path) -> dict[str, Path]:
@@ -150,6 +152,42 @@ def test_the_runtime_does_not_import_modeling_or_sympy():
                 [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level else []
             assert not any(n.split(".")[0] in ("sympy", "modeling") for n in names), mod
     assert g  # (the loop above ran over the package)
+
+
+# ---------------------------------------------------------------- docs/architecture.md
+
+def _doc_paths(text: str) -> set[str]:
+    return set(re.findall(r"`(twinlift/[\w/]+\.py)`", text))
+
+
+def test_architecture_names_every_module_and_only_modules_that_exist():
+    text = ARCHITECTURE.read_text()
+    named = _doc_paths(text)
+    files = {f.relative_to(ROOT).as_posix() for f in module_files(PACKAGE).values()}
+    assert not named - files, f"docs/architecture.md names modules that do not exist: {sorted(named - files)}"
+    assert not files - named, f"modules docs/architecture.md does not name: {sorted(files - named)}"
+
+
+def test_architecture_dotted_names_exist():
+    """Every `twinlift.x.y` the page quotes is a module, or a name a module has."""
+    text = ARCHITECTURE.read_text()
+    dotted = set(re.findall(r"`(twinlift(?:\.\w+)+)", text))
+    assert dotted
+    missing = []
+    for name in sorted(dotted):
+        parts = name.split(".")
+        for k in range(len(parts), 0, -1):
+            try:
+                obj = importlib.import_module(".".join(parts[:k]))
+                break
+            except ModuleNotFoundError:
+                continue
+        for attr in parts[k:]:
+            if not hasattr(obj, attr):
+                missing.append(name)
+                break
+            obj = getattr(obj, attr)
+    assert not missing, f"docs/architecture.md quotes names that do not exist: {missing}"
 
 
 # ---------------------------------------------------------------- the flat layout's names
