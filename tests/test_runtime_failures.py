@@ -256,3 +256,64 @@ def test_trim_failure_console_scripts(tmp_path):
         assert "controls (deg)" in r.stderr and "at or beyond their limits" in r.stderr
         assert "  try: " in r.stderr
     assert not (tmp_path / "out").exists()
+
+
+# ---------------------------------------------------------------- the checks' registry
+
+def _chunk(n=10, cables="inelastic", **limits):
+    """A hand-made chunk of n calm steps at the trim of nothing (all zeros, D of rank 8), and
+    a monitor over a stand-in setup: the checks read only these fields."""
+    from types import SimpleNamespace
+
+    from twinlift import signals
+    from twinlift.config.schema import Failure
+    from twinlift.flight.monitor import Monitor
+    setup = SimpleNamespace(cfg=SimpleNamespace(mission=SimpleNamespace(failure=Failure(**limits))),
+                            gains={"K_P": np.ones(signals.NY)}, trim=SimpleNamespace(x=np.zeros(signals.NX)),
+                            plant=SimpleNamespace(cables=cables), dt=0.0125)
+    out = {"u": np.zeros((signals.NU, n)), "sigma_min": np.ones(n), "length_error": np.zeros((4, n)),
+           "T": np.full((4, n), 5000.0), "power": np.full((4, n), 550.0 * 100), "saturated": np.zeros((signals.NU, n))}
+    return Monitor(setup), np.arange(n) * 0.0125, np.zeros((signals.NX, n)), out, np.zeros((signals.NY, n))
+
+
+def test_every_failure_kind_has_one_check_tried_in_the_kinds_order():
+    """The registry of flight/monitor.py has one check per FailureKind (the enum is the
+    vocabulary of summary.json stopped.kind and of a campaign row's failure_kind), and a
+    FailureKind reads as its plain string in comparisons, f-strings and JSON."""
+    from twinlift.errors import FailureKind
+    from twinlift.flight import monitor
+    assert list(monitor.CHECKS) == list(FailureKind)
+    assert FailureKind.POWER == "power" and f"{FailureKind.RANK}" == "rank" and str(FailureKind.SLACK) == "slack"
+    assert json.dumps({"kind": FailureKind.HEADING}) == '{"kind": "heading"}'
+    with pytest.raises(ValueError):
+        monitor.check(FailureKind.RANK)(lambda c: None)  # a second check of one kind
+
+
+def test_the_first_failing_step_wins_and_on_one_step_the_earlier_kind():
+    """Power beyond its bound from step 6, roll beyond 45 deg from step 4: the attitude stops
+    the chunk (earlier step); both from step 4: attitude again (it comes before power in
+    FailureKind); nothing beyond its bound: no stop. The causes are the monitor's lines."""
+    from twinlift import signals
+    mon, t, X, out, yc = _chunk(max_power_hp=500)
+    assert mon.check(t, X, out, yc) == (None, None, None)
+    out["power"][0, 6:] = 550.0 * 600
+    X[signals.ATTITUDES[0], 4:] = np.radians(50.0)
+    k, cause, kind = mon.check(t, X, out, yc)
+    assert (k, kind) == (4, "attitude") and "failure.max_attitude_deg = 45 deg" in cause
+    out["power"][0, 4:] = 550.0 * 600
+    assert mon.check(t, X, out, yc)[::2] == (4, "attitude")
+    X[signals.ATTITUDES[0], :] = 0.0
+    k, cause, kind = mon.check(t, X, out, yc)
+    assert (k, kind) == (4, "power") and cause.startswith("helicopter 1 needs 700 hp, beyond failure.max_power_hp")
+
+
+def test_a_saturation_run_carries_across_chunks():
+    """A control held at its upper limit over two chunks of 5 steps of 0.0125 s, with
+    max_saturation_s = 0.08 s: the first chunk (0.0625 s saturated) does not stop; the second
+    stops at its 2nd step, the run's 7th (7 x 0.0125 = 0.0875 s > 0.08 s), naming the control."""
+    mon, t, X, out, yc = _chunk(n=5, max_saturation_s=0.08)
+    out["saturated"][0, :] = 1.0
+    assert mon.check(t, X, out, yc)[0] is None                 # 5 steps: 0.0625 s
+    k, cause, kind = mon.check(t + 5 * 0.0125, X, out, yc)
+    assert (k, kind) == (1, "saturation")                       # step 7 of the run: 0.0875 s
+    assert "controls saturated for 0.0875 s" in cause and "theta0_1 at its upper limit" in cause

@@ -159,3 +159,30 @@ def test_lateral_deviation_vanishes_holds_after_the_hold_and_fails_when_broken()
     broken = _card(run, _doctor(run, lambda c, d, t: d.__setitem__((slice(-80, None), c("y4")),
                                                                     d[-80:, c("y4")] + 2.0)))
     assert _status(broken, "lateral_deviation_vanishes") == FAILS
+
+
+def test_the_scorecard_is_its_registry_and_a_new_claim_is_one_entry(paper_run, monkeypatch):
+    """summary.json lists the registered claims and checks in their order, each entry made of
+    its rule's quote and unit; a claim registered in a test (one @claim
+    function) is scored and counted by the verdict without any other change."""
+    card = _card(paper_run)
+    assert list(card["paper_claims"]) == list(scorecard.CLAIMS)
+    assert set(card["checks"]) == set(scorecard.CHECKS)      # all four apply to inelastic cables
+    for key, rule in scorecard.CLAIMS.items():
+        entry = card["paper_claims"][key]
+        assert entry["quote"] == rule.quote and entry["unit"] == rule.unit and rule.quote.endswith(".")
+        assert entry["reason"]                               # the rule's, or the Verdict's own
+    monkeypatch.setattr(scorecard, "CLAIMS", dict(scorecard.CLAIMS))
+
+    @scorecard.claim("load_below_helicopters", quote="(a test's claim)", unit="ft", limit="> 0",
+                     reason="the load hangs below both helicopters")
+    def _below(e):
+        gap = float(np.min(e.s["z4"] - np.maximum(e.s["z1"], e.s["z2"])))   # z down
+        return scorecard.Verdict(gap, e.whole_mission(gap > 0))
+    card = _card(paper_run)
+    new = card["paper_claims"]["load_below_helicopters"]
+    assert new["status"] == HOLDS and new["value"] > 50 and new["limit"] == "> 0"   # two cable legs below
+    total = len(scorecard.CLAIMS) - sum(v["status"] == scorecard.NOT_APPLICABLE for v in card["paper_claims"].values())
+    assert scorecard.verdict(card).startswith(f"{total - 1} of {total} of the paper's claims hold")
+    with pytest.raises(ValueError):
+        scorecard.claim("attitudes", quote="again", unit="deg")(_below)

@@ -21,6 +21,8 @@ code  class                   meaning
 
 from __future__ import annotations
 
+import enum
+
 EXIT_OK = 0
 EXIT_INTERNAL = 1
 
@@ -99,20 +101,41 @@ class TrimError(TwinliftError, RuntimeError):
         return "\n".join(one_line(s) for s in lines)
 
 
+class FailureKind(str, enum.Enum):
+    """Why the run-time checks stopped a flight (twinlift.flight.monitor, one check each),
+    in the order the checks are made (the first failing step wins; on the same step, the
+    earlier kind). A str: ``FailureKind.RANK == "rank"``, and JSON, CSV, Parquet and
+    f-strings see the plain value (summary.json ``stopped.kind``, a campaign row's
+    ``failure_kind``)."""
+
+    NON_FINITE = "non_finite"        #: the state, the controls or D not finite (the loop diverged)
+    LENGTH_ERROR = "length_error"    #: cable-length residual beyond failure.max_length_error_ft
+    RANK = "rank"                    #: D's smallest singular value below failure.min_singular_value
+    SLACK = "slack"                  #: an elastic cable's tension at or below failure.min_tension_lb
+    ATTITUDE = "attitude"            #: roll or pitch beyond failure.max_attitude_deg
+    AIRSPEED = "airspeed"            #: a helicopter's speed beyond failure.max_airspeed_kt
+    HEADING = "heading"              #: a heading error beyond failure.max_heading_error_deg
+    POWER = "power"                  #: rotor power beyond failure.max_power_hp
+    SATURATION = "saturation"        #: controls saturated longer than failure.max_saturation_s
+
+    __str__ = str.__str__            # "rank", not "FailureKind.RANK" (Python 3.10 to 3.12 alike)
+    __format__ = str.__format__
+
+
 class RunFailure(TwinliftError, RuntimeError):
     """The closed loop left the conditions it is valid for (exit status 4).
 
-    kind: non_finite, length_error, rank, slack, attitude, airspeed, saturation, heading,
-    power; time_s: the start of the offending step (the last row of the series); state: the
-    last good state (48, internal units) at last_good_time_s; cause: the one-line reason."""
+    kind: a :class:`FailureKind`; time_s: the start of the offending step (the last row of
+    the series); state: the last good state (48, internal units) at last_good_time_s;
+    cause: the one-line reason."""
 
     exit_code = 4
 
-    def __init__(self, cause: str, time_s: float, state=None, kind: str = "",
+    def __init__(self, cause: str, time_s: float, state=None, kind: FailureKind | str = "",
                  last_good_time_s: float | None = None):
         super().__init__(f"run stopped at t = {time_s:.4f} s: {cause}")
         self.cause = one_line(cause)
-        self.kind = kind
+        self.kind = FailureKind(kind) if kind else kind
         self.time_s = float(time_s)
         self.state = state
         self.last_good_time_s = self.time_s if last_good_time_s is None else float(last_good_time_s)
@@ -137,7 +160,12 @@ class InstallationError(TwinliftError, RuntimeError):
 
 
 class Interrupted(TwinliftError, KeyboardInterrupt):
-    """Stopped by SIGINT (exit status 130) or SIGTERM (143)."""
+    """Stopped by SIGINT (exit status 130) or SIGTERM (143).
+
+    KIND: what summary.json ``stopped.kind`` and a campaign row's ``failure_kind`` say of a
+    flight stopped by a signal (not a FailureKind: the flight did not fail)."""
+
+    KIND = "interrupted"
 
     def __init__(self, message: str, signal_name: str = "SIGINT"):
         super().__init__(message)

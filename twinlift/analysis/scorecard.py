@@ -18,13 +18,18 @@ the move) is scored only on a mission with the paper's move (2250 ft in 100 s al
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
+from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
-from ..io import results
 from .. import signals
 from ..aero.frames import KT
+from ..errors import Interrupted
+from ..io import results
 
 HOLDS, FAILS, NOT_REACHED, NOT_APPLICABLE = "holds", "fails", "not reached", "not applicable"
 #: a mission must hold this long after its last move for its end to count as "steady state"
@@ -32,53 +37,82 @@ HOLDS, FAILS, NOT_REACHED, NOT_APPLICABLE = "holds", "fails", "not reached", "no
 #: deviation decays with a half-life of about 50 s, so "vanishes" is judged at the 1-ft level
 STEADY_HOLD_S = 30.0
 
-#: the paper's words, quoted from its "Simulation Results" section
-QUOTES = {
-    "tracking_overshoot": "Figure 5 shows that the load tracking in the longitudinal direction is achieved with "
-                          "extremely small undershoot and overshoot at the beginning and the end, respectively, "
-                          "of the segment.",
-    "peak_load_speed": "The maximum longitudinal speed of ~26 kt is attained by the load at the middle of the "
-                       "longitudinal command phase.",
-    "lateral_deviation": "Figure 6 shows small (as compared to load longitudinal position response) deviations "
-                         "in load lateral position from the zero command value.",
-    "lateral_deviation_vanishes": "However, this deviation vanishes in steady state.",
-    "vertical_tracking": "As noticed in Fig. 7, the tracking response for the load vertical position is almost exact.",
-    "separations": "It is found that the regulation of the Delta x, Delta y, and Delta z loops is achieved with "
-                   "tight tolerance, which ensures safety during the mission.",
-    "attitudes": "The angles remain small during the entire mission.",
-    "controls_within_limits": "Furthermore, all controls stay within their limits throughout the mission.",
-    "tension_follows_collective": "During the vertical command phases, the variation in the cable tension forces "
-                                  "follows the variation in the collective control very closely.",
-    "tension_sums_constant": "During the longitudinal command phase, the sum of the tension forces in cables c1 and "
-                             "c2 and the sum of the tension forces in cables c3 and c4, remain approximately "
-                             "constant, close to their respective initial values.",
-    "load_aero_small": "The aerodynamic force on the load during the entire mission remains small and negligible "
-                       "compared to the load weight, as seen in Fig. 12.",
-    "tension_difference_signs": "Notice that during the first half of this phase, the differential cable tension "
-                                "forces T1 - T2 and T3 - T4 are positive, whereas the same forces are negative during "
-                                "the second half of the phase.",
-    "tension_difference_bound": "This difference is bounded by approximately 0.5 ton.",
-    "D_full_rank": "However, in all simulation runs carried out during this study, D was found to be full rank.",
-    "time_step_accuracy": "A time step of 0.0125 s was found to result in sufficient numerical accuracy in "
-                          "satisfying the kinematic constraints given by Eqs. (12) and (19).",
-}
+_SAME = object()  # a Verdict's limit or reason: the rule's own
+
+
+@dataclass
+class Verdict:
+    """What a rule found: the measured value (in the rule's unit), the status; the limit and
+    the reason when they differ from the rule's (a limit that depends on the mission, a
+    claim that does not apply); extra: more figures for summary.json, after the status."""
+
+    value: object
+    status: str
+    limit: object = _SAME
+    reason: object = _SAME
+    extra: dict = field(default_factory=dict)
+
+
+def not_applicable(why: str, value=None) -> Verdict:
+    """The mission has no such phase (no limit, the reason is why)."""
+    return Verdict(value, NOT_APPLICABLE, limit=None, reason=why)
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One entry of the scorecard: a claim of the paper (with its quote) or a check of the
+    project's own (quote None): its key in summary.json, the unit of its value, the limit
+    that reads the measure and the limit's reason (the paper's number, a "reading" of its
+    words, or an engineering choice), and judge(evidence) -> Verdict, or None where a check
+    does not apply (it is then left out of summary.json)."""
+
+    key: str
+    unit: str
+    limit: str | None
+    reason: str
+    judge: Callable
+    quote: str | None = None
+
+    def entry(self, v: Verdict) -> dict:
+        """The rule's entry of summary.json."""
+        d = {"quote": self.quote} if self.quote is not None else {}
+        d.update({"value": _num(v.value), "unit": self.unit,
+                  "limit": self.limit if v.limit is _SAME else v.limit,
+                  "reason": self.reason if v.reason is _SAME else v.reason, "status": v.status})
+        d.update(v.extra)
+        return d
+
+
+#: the paper's claims, in the order they are scored and written (adding a claim is adding
+#: one @claim function); the quotes are the paper's words from its "Simulation Results"
+CLAIMS: dict[str, Rule] = {}
+#: the project's own checks, likewise (@check)
+CHECKS: dict[str, Rule] = {}
+
+
+def _register(table: dict, key, unit, limit, reason, quote=None):
+    def register(judge):
+        if key in CLAIMS or key in CHECKS:
+            raise ValueError(f"scorecard: {key!r} registered twice")
+        table[key] = Rule(key, unit, limit, reason, judge, quote)
+        return judge
+    return register
+
+
+def claim(key: str, quote: str, unit: str, limit: str | None = None, reason: str = ""):
+    """Register judge(evidence) -> Verdict as the paper's claim `key` (summary.json
+    paper_claims.key), quoted as `quote`."""
+    return _register(CLAIMS, key, unit, limit, reason, quote)
+
+
+def check(key: str, unit: str, limit: str | None = None, reason: str = ""):
+    """Register judge(evidence) -> Verdict (or None: not for this mission) as the project's
+    check `key` (summary.json checks.key)."""
+    return _register(CHECKS, key, unit, limit, reason)
 
 
 def _num(v):
     return None if v is None or not np.isfinite(v) else float(v)
-
-
-def _claim(key, value, unit, limit, reason, status, **extra):
-    d = {"quote": QUOTES[key], "value": _num(value), "unit": unit, "limit": limit, "reason": reason,
-         "status": status}
-    d.update(extra)
-    return d
-
-
-def _check(value, unit, limit, reason, ok, **extra):
-    d = {"value": _num(value), "unit": unit, "limit": limit, "reason": reason, "status": HOLDS if ok else FAILS}
-    d.update(extra)
-    return d
 
 
 def horizontal_moves(segments) -> list[dict]:
@@ -114,6 +148,64 @@ class _Series:
         return self.data[:, self.index[name]]
 
 
+class Evidence:
+    """What the rules read: the flown series by column name (``e.s["x4"]``), the prepared
+    mission (setup, cfg), the flight, the mission's moves, and `metrics`, which each rule
+    fills with the figures it measured (summary.json metrics, in the rules' order)."""
+
+    def __init__(self, setup, flight, s, metrics: dict):
+        self.setup, self.flight, self.s, self.metrics = setup, flight, s, metrics
+        self.cfg = setup.cfg
+        self.t = s["t"]
+        self.t_flown = float(self.t[-1])
+        self.complete = bool(flight.complete)
+        self.segs = setup.segments
+        self.moves = horizontal_moves(self.segs)
+        self.heights = [g for g in self.segs if g.channel == "height"]
+        self.paper = is_paper_move(self.segs)
+        self.x0, self.y0, self.h0 = s["x4"][0], s["y4"][0], -s["z4"][0]
+        #: the commanded horizontal load position, and the load's
+        self.pc = np.vstack([self.x0 + s["xbar_c"] - s["xbar_c"][0], self.y0 + s["ybar_c"] - s["ybar_c"][0]])
+        self.pos = np.vstack([s["x4"], s["y4"]])
+        self.T = {i: s[f"T{i}"] for i in (1, 2, 3, 4)}
+
+    def reached(self, t_needed: float) -> bool:
+        """Whether the run flew up to t_needed (s)."""
+        return self.complete or self.t_flown >= t_needed - 1e-9
+
+    def whole_mission(self, ok: bool) -> str:
+        """The status of a claim "during the entire mission": a miss counts at once."""
+        return (HOLDS if ok else FAILS) if self.complete else (FAILS if not ok else NOT_REACHED)
+
+    @functools.cached_property
+    def tracking(self):
+        """(the worst move's (ratio, overshoot ft, undershoot ft, length ft, move), the
+        cross-track distance at each step ft) along the horizontal moves (None without)."""
+        if not self.moves:
+            return None
+        t, pos, pc, moves = self.t, self.pos, self.pc, self.moves
+        err = pos - pc
+        worst, cross = None, np.zeros_like(t)
+        for k, m in enumerate(moves):
+            length = float(np.hypot(*m["delta"]))
+            d = np.asarray(m["delta"]) / length
+            nxt = moves[k + 1]["t0"] if k + 1 < len(moves) else np.inf
+            mid = (m["t0"] + m["t1"]) / 2
+            late = (t >= mid) & (t < nxt)
+            k1 = min(int(np.searchsorted(t, m["t1"])), t.size - 1)
+            over = float(np.max((pos[:, late] - pc[:, [k1]]).T @ d)) if late.any() else 0.0
+            early = (t >= m["t0"]) & (t <= mid)
+            under = float(np.max(-(pos[:, early] - pos[:, [int(np.argmax(t >= m["t0"]))]]).T @ d)) if early.any() else 0.0
+            ratio = max(over, under) / length
+            if worst is None or ratio > worst[0]:
+                worst = (ratio, over, under, length, m)
+            mine = (t >= m["t0"]) & (t < nxt)
+            cross[mine] = np.abs(err[0, mine] * d[1] - err[1, mine] * d[0])
+        before = t < moves[0]["t0"]
+        cross[before] = np.hypot(*err[:, before])
+        return worst, cross
+
+
 def summary(setup, flight, wall_seconds: float, trim_seconds: float) -> dict:
     """The summary of a flight: what was flown, whether it is complete, the scorecard."""
     s = _Series(flight.data)
@@ -140,130 +232,132 @@ def summary(setup, flight, wall_seconds: float, trim_seconds: float) -> dict:
                            "last_good_time_s": f.last_good_time_s,
                            "last_good_state_internal_units": dict(zip(signals.STATE, map(float, f.state[:signals.NX])))}
     elif flight.interrupted:
-        card["stopped"] = {"cause": flight.interrupted, "kind": "interrupted",
+        card["stopped"] = {"cause": flight.interrupted, "kind": Interrupted.KIND,
                            "time_s": float(flight.steps * setup.dt)}
     if n < 2:  # stopped at its first step: nothing was flown
-        for key in QUOTES:
-            card["paper_claims"][key] = _claim(key, None, "-", None, "the run stopped at its first step",
-                                               NOT_REACHED)
-        card["checks"]["final_position_error"] = _check(None, "ft", "< 1", "the run stopped at its first step",
-                                                        False)
+        first = Verdict(None, NOT_REACHED, reason="the run stopped at its first step")
+        for key, rule in CLAIMS.items():
+            card["paper_claims"][key] = dict(rule.entry(dataclasses.replace(first, limit=None)), unit="-")
+        final = CHECKS["final_position_error"]
+        card["checks"][final.key] = final.entry(dataclasses.replace(first, status=FAILS))
         card["all_paper_claims_hold"] = False
         return card
-    _score(card, setup, flight, s)
+    e = Evidence(setup, flight, s, card["metrics"])
+    for key, rule in CLAIMS.items():
+        card["paper_claims"][key] = rule.entry(rule.judge(e))
+    for key, rule in CHECKS.items():
+        v = rule.judge(e)
+        if v is not None:
+            card["checks"][key] = rule.entry(v)
+    _disturbance_metrics(card["metrics"], s, setup)
+    if setup.warnings:
+        card["warnings"] = list(setup.warnings)
     card["all_paper_claims_hold"] = all(v["status"] == HOLDS for v in card["paper_claims"].values()
                                         if v["status"] != NOT_APPLICABLE)
     return card
 
 
-def _score(card, setup, flight, s) -> None:  # noqa: C901 - one claim after the other
-    cfg = setup.cfg
-    c, chk, met = card["paper_claims"], card["checks"], card["metrics"]
-    t = s["t"]
-    t_flown = float(t[-1])
-    complete = bool(flight.complete)
+# ---------------------------------------------------------------- the paper's claims
 
-    def reached(t_needed):
-        return complete or t_flown >= t_needed - 1e-9
+@claim("tracking_overshoot", unit="ft",
+       quote="Figure 5 shows that the load tracking in the longitudinal direction is achieved with extremely "
+             "small undershoot and overshoot at the beginning and the end, respectively, of the segment.",
+       reason="reading of 'extremely small': invisible at the scale of Fig. 5, whose axis spans the move "
+              "(1 % is about one printed line width)")
+def _tracking_overshoot(e: Evidence) -> Verdict:
+    if e.tracking is None:
+        return not_applicable("the mission has no horizontal move")
+    (_, over, under, length, m), _ = e.tracking
+    lim = 0.01 * length
+    status = HOLDS if max(over, under) < lim else FAILS
+    if not e.reached(m["t1"]):
+        status = NOT_REACHED
+    e.metrics["overshoot_ft"], e.metrics["undershoot_ft"] = over, under
+    return Verdict(max(over, under), status, limit=f"< {lim:.1f} (1 % of the {length:.0f}-ft move)",
+                   extra={"overshoot_ft": over, "undershoot_ft": under})
 
-    segs = setup.segments
-    moves = horizontal_moves(segs)
-    heights = [g for g in segs if g.channel == "height"]
-    paper = is_paper_move(segs)
-    x0, y0, h0 = s["x4"][0], s["y4"][0], -s["z4"][0]
-    pc = np.vstack([x0 + s["xbar_c"] - s["xbar_c"][0], y0 + s["ybar_c"] - s["ybar_c"][0]])
-    pos = np.vstack([s["x4"], s["y4"]])
-    err = pos - pc
 
-    # --- tracking along the moves: undershoot, overshoot; lateral deviation
-    if moves:
-        worst, cross = None, np.zeros_like(t)
-        for k, m in enumerate(moves):
-            length = float(np.hypot(*m["delta"]))
-            d = np.asarray(m["delta"]) / length
-            nxt = moves[k + 1]["t0"] if k + 1 < len(moves) else np.inf
-            mid = (m["t0"] + m["t1"]) / 2
-            late = (t >= mid) & (t < nxt)
-            k1 = min(int(np.searchsorted(t, m["t1"])), t.size - 1)
-            over = float(np.max((pos[:, late] - pc[:, [k1]]).T @ d)) if late.any() else 0.0
-            early = (t >= m["t0"]) & (t <= mid)
-            under = float(np.max(-(pos[:, early] - pos[:, [int(np.argmax(t >= m["t0"]))]]).T @ d)) if early.any() else 0.0
-            ratio = max(over, under) / length
-            if worst is None or ratio > worst[0]:
-                worst = (ratio, over, under, length, m)
-            mine = (t >= m["t0"]) & (t < nxt)
-            cross[mine] = np.abs(err[0, mine] * d[1] - err[1, mine] * d[0])
-        before = t < moves[0]["t0"]
-        cross[before] = np.hypot(*err[:, before])
-        ratio, over, under, length, m = worst
-        lim = 0.01 * length
-        status = HOLDS if max(over, under) < lim else FAILS
-        if not reached(m["t1"]):
-            status = NOT_REACHED
-        c["tracking_overshoot"] = _claim(
-            "tracking_overshoot", max(over, under), "ft", f"< {lim:.1f} (1 % of the {length:.0f}-ft move)",
-            "reading of 'extremely small': invisible at the scale of Fig. 5, whose axis spans the move "
-            "(1 % is about one printed line width)", status, overshoot_ft=over, undershoot_ft=under)
-        met["overshoot_ft"], met["undershoot_ft"] = over, under
-        span = sum(np.hypot(*mm["delta"]) for mm in moves)
-        lim = 0.01 * span
-        peak = float(cross.max())
-        last_end = moves[-1]["t1"]
-        c["lateral_deviation"] = _claim(
-            "lateral_deviation", peak, "ft", f"< {lim:.1f} (1 % of the moves)",
-            "reading of 'small (as compared to load longitudinal position response)': two orders of magnitude "
-            "below the move", FAILS if peak >= lim else HOLDS if reached(last_end) else NOT_REACHED)
-        met["cross_track_peak_ft"] = peak
-        met["cross_track_final_ft"] = float(cross[-1])
-        hold = cfg.mission.end_time_s - last_end
-        if hold < STEADY_HOLD_S:
-            status, why = NOT_REACHED, (f"the mission ends {hold:.0f} s after its last move; steady state needs a "
-                                        f"hold of {STEADY_HOLD_S:.0f} s or more (examples/paper_mission_hold.yaml)")
-        else:
-            status = (HOLDS if cross[-1] < 1.0 else FAILS) if reached(cfg.mission.end_time_s) else NOT_REACHED
-            why = "reading of 'vanishes': below 1 ft (a twentieth of the 20-ft container) at the end of the hold"
-        c["lateral_deviation_vanishes"] = _claim("lateral_deviation_vanishes", cross[-1], "ft", "< 1", why, status,
-                                                 hold_s=hold)
-    else:
-        for key in ("tracking_overshoot", "lateral_deviation", "lateral_deviation_vanishes"):
-            c[key] = _claim(key, None, "ft", None, "the mission has no horizontal move", NOT_APPLICABLE)
+@claim("lateral_deviation", unit="ft",
+       quote="Figure 6 shows small (as compared to load longitudinal position response) deviations in load "
+             "lateral position from the zero command value.",
+       reason="reading of 'small (as compared to load longitudinal position response)': two orders of "
+              "magnitude below the move")
+def _lateral_deviation(e: Evidence) -> Verdict:
+    if e.tracking is None:
+        return not_applicable("the mission has no horizontal move")
+    _, cross = e.tracking
+    lim = 0.01 * sum(np.hypot(*mm["delta"]) for mm in e.moves)
+    peak = float(cross.max())
+    e.metrics["cross_track_peak_ft"] = peak
+    e.metrics["cross_track_final_ft"] = float(cross[-1])
+    status = FAILS if peak >= lim else HOLDS if e.reached(e.moves[-1]["t1"]) else NOT_REACHED
+    return Verdict(peak, status, limit=f"< {lim:.1f} (1 % of the moves)")
 
-    # --- peak speed, the paper's mission only
-    speed = np.hypot(s["xd4"], s["yd4"]) / KT
-    met["peak_load_speed_kt"] = float(speed.max())
-    if paper:
-        m = moves[0]
-        k = int(np.argmax(speed))
-        mid = (m["t0"] + m["t1"]) / 2
-        in_band = 26.0 * 0.95 <= speed[k] <= 26.0 * 1.05
-        at_middle = abs(t[k] - mid) <= 0.1 * (m["t1"] - m["t0"])
-        status = HOLDS if in_band and at_middle else FAILS
-        if not reached(m["t1"]):
-            status = NOT_REACHED
-        c["peak_load_speed"] = _claim(
-            "peak_load_speed", speed[k], "kt", "24.7 to 27.3, within 10 s of the middle of the move",
-            "the paper's '~26 kt' read as +-5 %; 'at the middle' as within 10 % of the phase", status,
-            at_time_s=float(t[k]), middle_s=mid)
-    else:
-        c["peak_load_speed"] = _claim("peak_load_speed", speed.max(), "kt", None,
-                                      "a figure of the paper's own move (2250 ft in 100 s)", NOT_APPLICABLE)
 
-    # --- vertical tracking, separations, attitudes
-    eh = np.abs(s["y_z4"] - s["yc_z4"])
+@claim("lateral_deviation_vanishes", unit="ft", limit="< 1",
+       quote="However, this deviation vanishes in steady state.",
+       reason="reading of 'vanishes': below 1 ft (a twentieth of the 20-ft container) at the end of the hold")
+def _lateral_deviation_vanishes(e: Evidence) -> Verdict:
+    if e.tracking is None:
+        return not_applicable("the mission has no horizontal move")
+    _, cross = e.tracking
+    end = e.cfg.mission.end_time_s
+    hold = end - e.moves[-1]["t1"]
+    if hold < STEADY_HOLD_S:
+        return Verdict(cross[-1], NOT_REACHED, extra={"hold_s": hold},
+                       reason=f"the mission ends {hold:.0f} s after its last move; steady state needs a hold of "
+                              f"{STEADY_HOLD_S:.0f} s or more (examples/paper_mission_hold.yaml)")
+    status = (HOLDS if cross[-1] < 1.0 else FAILS) if e.reached(end) else NOT_REACHED
+    return Verdict(cross[-1], status, extra={"hold_s": hold})
 
-    def whole_mission(ok):  # claims "during the entire mission": a miss counts at once
-        return (HOLDS if ok else FAILS) if complete else (FAILS if not ok else NOT_REACHED)
-    c["vertical_tracking"] = _claim("vertical_tracking", eh.max(), "ft", "< 0.5",
-                                    "reading of 'almost exact': 2 % of the paper's 25-ft lift", whole_mission(eh.max() < 0.5))
-    met["height_error_max_ft"] = float(eh.max())
-    sep = {k: float(np.abs(s[f"y_{k}"] - s[f"yc_{k}"]).max()) for k in ("dx", "dy", "dz")}
-    worst_sep = max(sep.values())
-    c["separations"] = _claim("separations", worst_sep, "ft", "< 1",
-                              "reading of 'tight tolerance, which ensures safety': 1 % of the 107-ft bar",
-                              whole_mission(worst_sep < 1.0), per_loop_ft=sep)
-    met.update({f"separation_{k}_error_max_ft": v for k, v in sep.items()})
+
+@claim("peak_load_speed", unit="kt", limit="24.7 to 27.3, within 10 s of the middle of the move",
+       quote="The maximum longitudinal speed of ~26 kt is attained by the load at the middle of the "
+             "longitudinal command phase.",
+       reason="the paper's '~26 kt' read as +-5 %; 'at the middle' as within 10 % of the phase")
+def _peak_load_speed(e: Evidence) -> Verdict:
+    speed = np.hypot(e.s["xd4"], e.s["yd4"]) / KT
+    e.metrics["peak_load_speed_kt"] = float(speed.max())
+    if not e.paper:
+        return not_applicable("a figure of the paper's own move (2250 ft in 100 s)", speed.max())
+    m = e.moves[0]
+    k = int(np.argmax(speed))
+    mid = (m["t0"] + m["t1"]) / 2
+    in_band = 26.0 * 0.95 <= speed[k] <= 26.0 * 1.05
+    at_middle = abs(e.t[k] - mid) <= 0.1 * (m["t1"] - m["t0"])
+    status = HOLDS if in_band and at_middle else FAILS
+    if not e.reached(m["t1"]):
+        status = NOT_REACHED
+    return Verdict(speed[k], status, extra={"at_time_s": float(e.t[k]), "middle_s": mid})
+
+
+@claim("vertical_tracking", unit="ft", limit="< 0.5",
+       quote="As noticed in Fig. 7, the tracking response for the load vertical position is almost exact.",
+       reason="reading of 'almost exact': 2 % of the paper's 25-ft lift")
+def _vertical_tracking(e: Evidence) -> Verdict:
+    eh = np.abs(e.s["y_z4"] - e.s["yc_z4"])
+    e.metrics["height_error_max_ft"] = float(eh.max())
+    return Verdict(eh.max(), e.whole_mission(eh.max() < 0.5))
+
+
+@claim("separations", unit="ft", limit="< 1",
+       quote="It is found that the regulation of the Delta x, Delta y, and Delta z loops is achieved with tight "
+             "tolerance, which ensures safety during the mission.",
+       reason="reading of 'tight tolerance, which ensures safety': 1 % of the 107-ft bar")
+def _separations(e: Evidence) -> Verdict:
+    sep = {k: float(np.abs(e.s[f"y_{k}"] - e.s[f"yc_{k}"]).max()) for k in ("dx", "dy", "dz")}
+    worst = max(sep.values())
+    e.metrics.update({f"separation_{k}_error_max_ft": v for k, v in sep.items()})
+    return Verdict(worst, e.whole_mission(worst < 1.0), extra={"per_loop_ft": sep})
+
+
+@claim("attitudes", unit="deg", limit="< 10",
+       quote="The angles remain small during the entire mission.",
+       reason="reading of 'small': the small-angle range (sin x = x within 1.5 %)")
+def _attitudes(e: Evidence) -> Verdict:
+    s = e.s
     att = max(np.abs(s[k]).max() for k in ("phi1", "theta1", "phi2", "theta2"))
-    kp = setup.gains["K_P"][list(signals.HEADINGS)]
+    kp = e.setup.gains["K_P"][list(signals.HEADINGS)]
     if np.all(kp > 0):
         yaw = max(np.abs(s["psi1"] - s["yc_psi1"]).max(), np.abs(s["psi2"] - s["yc_psi2"]).max())
         yaw_what = "heading error from the Eq. 60 command"
@@ -271,13 +365,16 @@ def _score(card, setup, flight, s) -> None:  # noqa: C901 - one claim after the 
         yaw = max(np.abs(s["psi1"] - s["psi1"][0]).max(), np.abs(s["psi2"] - s["psi2"][0]).max())
         yaw_what = "yaw excursion from the trim heading"
     peak = max(att, yaw)
-    c["attitudes"] = _claim("attitudes", peak, "deg", "< 10",
-                            "reading of 'small': the small-angle range (sin x = x within 1.5 %)",
-                            whole_mission(peak < 10.0), roll_pitch_peak_deg=float(att), yaw_deg=float(yaw),
-                            yaw_measure=yaw_what)
-    met["attitude_peak_deg"], met["yaw_peak_deg"] = float(att), float(yaw)
+    e.metrics["attitude_peak_deg"], e.metrics["yaw_peak_deg"] = float(att), float(yaw)
+    return Verdict(peak, e.whole_mission(peak < 10.0), extra={
+        "roll_pitch_peak_deg": float(att), "yaw_deg": float(yaw), "yaw_measure": yaw_what})
 
-    # --- controls within limits
+
+@claim("controls_within_limits", unit="deg", limit="> 0 and no step at a limit",
+       quote="Furthermore, all controls stay within their limits throughout the mission.",
+       reason="the paper's words (its Table 2 limits)")
+def _controls_within_limits(e: Evidence) -> Verdict:
+    s, setup = e.s, e.setup
     lo, hi = (np.degrees(v) for v in setup.limits)
     margins = {}
     for i in (1, 2):
@@ -287,128 +384,169 @@ def _score(card, setup, flight, s) -> None:  # noqa: C901 - one claim after the 
     sat = np.any(np.vstack([s[f"sat_{cn}"] for cn in signals.CONTROLS]) != 0, axis=0)
     sat_steps = int(np.count_nonzero(sat))
     m_min = min(margins.values())
-    c["controls_within_limits"] = _claim("controls_within_limits", m_min, "deg", "> 0 and no step at a limit",
-                                         "the paper's words (its Table 2 limits)", whole_mission(m_min > 0 and sat_steps == 0),
-                                         per_control_margin_deg=margins, saturated_steps=sat_steps)
-    met["control_margin_min_deg"], met["saturated_steps"] = m_min, sat_steps
-    met["saturated_time_s"] = sat_steps * setup.dt
+    e.metrics["control_margin_min_deg"], e.metrics["saturated_steps"] = m_min, sat_steps
+    e.metrics["saturated_time_s"] = sat_steps * setup.dt
+    return Verdict(m_min, e.whole_mission(m_min > 0 and sat_steps == 0),
+                   extra={"per_control_margin_deg": margins, "saturated_steps": sat_steps})
 
-    # --- tensions
-    T = {i: s[f"T{i}"] for i in (1, 2, 3, 4)}
-    coll = s["theta0_1"] + s["theta0_2"]
-    if heights:
-        corr = []
-        for g in heights:
-            w = (t >= g.t0) & (t <= g.t0 + g.duration)
-            if np.count_nonzero(w) > 3 and np.std(coll[w]) > 0 and np.std(T[1][w] + T[2][w]) > 0:
-                corr.append(float(np.corrcoef(coll[w], T[1][w] + T[2][w])[0, 1]))
-        last = max(g.t0 + g.duration for g in heights)
-        if not corr:
-            status, value = NOT_REACHED, None
-        else:
-            value = min(corr)
-            status = HOLDS if value > 0.9 and reached(last) else FAILS if value <= 0.9 else NOT_REACHED
-        c["tension_follows_collective"] = _claim(
-            "tension_follows_collective", value, "-", "> 0.9 (correlation of T1 + T2 with the collectives)",
-            "reading of 'follows ... very closely'", status, per_phase=corr)
+
+@claim("tension_follows_collective", unit="-", limit="> 0.9 (correlation of T1 + T2 with the collectives)",
+       quote="During the vertical command phases, the variation in the cable tension forces follows the "
+             "variation in the collective control very closely.",
+       reason="reading of 'follows ... very closely'")
+def _tension_follows_collective(e: Evidence) -> Verdict:
+    if not e.heights:
+        return not_applicable("the mission has no vertical command phase")
+    t, T = e.t, e.T
+    coll = e.s["theta0_1"] + e.s["theta0_2"]
+    corr = []
+    for g in e.heights:
+        w = (t >= g.t0) & (t <= g.t0 + g.duration)
+        if np.count_nonzero(w) > 3 and np.std(coll[w]) > 0 and np.std(T[1][w] + T[2][w]) > 0:
+            corr.append(float(np.corrcoef(coll[w], T[1][w] + T[2][w])[0, 1]))
+    last = max(g.t0 + g.duration for g in e.heights)
+    if not corr:
+        status, value = NOT_REACHED, None
     else:
-        c["tension_follows_collective"] = _claim("tension_follows_collective", None, "-", None,
-                                                 "the mission has no vertical command phase", NOT_APPLICABLE)
-    if moves:
-        w = (t >= moves[0]["t0"]) & (t <= moves[-1]["t1"])
-        if w.any():
-            dev = max(float(np.abs(T[1][w] + T[2][w] - (T[1][0] + T[2][0])).max() / (T[1][0] + T[2][0])),
-                      float(np.abs(T[3][w] + T[4][w] - (T[3][0] + T[4][0])).max() / (T[3][0] + T[4][0])))
-            status = ((HOLDS if dev < 0.02 else FAILS) if reached(moves[-1]["t1"])
-                      else (FAILS if dev >= 0.02 else NOT_REACHED))
-            met["tension_sum_change_pct"] = 100 * dev
-        else:  # stopped before the first move
-            dev, status = None, NOT_REACHED
-        c["tension_sums_constant"] = _claim("tension_sums_constant", None if dev is None else 100 * dev, "%",
-                                            "< 2", "reading of 'approximately constant, close to their initial "
-                                            "values'", status)
+        value = min(corr)
+        status = HOLDS if value > 0.9 and e.reached(last) else FAILS if value <= 0.9 else NOT_REACHED
+    return Verdict(value, status, extra={"per_phase": corr})
+
+
+@claim("tension_sums_constant", unit="%", limit="< 2",
+       quote="During the longitudinal command phase, the sum of the tension forces in cables c1 and c2 and the "
+             "sum of the tension forces in cables c3 and c4, remain approximately constant, close to their "
+             "respective initial values.",
+       reason="reading of 'approximately constant, close to their initial values'")
+def _tension_sums_constant(e: Evidence) -> Verdict:
+    if not e.moves:
+        return not_applicable("the mission has no horizontal move")
+    t, T, moves = e.t, e.T, e.moves
+    w = (t >= moves[0]["t0"]) & (t <= moves[-1]["t1"])
+    if not w.any():  # stopped before the first move
+        return Verdict(None, NOT_REACHED)
+    dev = max(float(np.abs(T[1][w] + T[2][w] - (T[1][0] + T[2][0])).max() / (T[1][0] + T[2][0])),
+              float(np.abs(T[3][w] + T[4][w] - (T[3][0] + T[4][0])).max() / (T[3][0] + T[4][0])))
+    status = ((HOLDS if dev < 0.02 else FAILS) if e.reached(moves[-1]["t1"])
+              else (FAILS if dev >= 0.02 else NOT_REACHED))
+    e.metrics["tension_sum_change_pct"] = 100 * dev
+    return Verdict(100 * dev, status)
+
+
+@claim("load_aero_small", unit="g", limit="< 0.05",
+       quote="The aerodynamic force on the load during the entire mission remains small and negligible compared "
+             "to the load weight, as seen in Fig. 12.",
+       reason="reading of 'negligible compared to the load weight': below 5 % of it")
+def _load_aero_small(e: Evidence) -> Verdict:
+    s = e.s
+    aero = float(np.sqrt(s["ax4_aero"] ** 2 + s["ay4_aero"] ** 2 + s["az4_aero"] ** 2).max() / e.setup.P["g"])
+    e.metrics["load_aero_specific_force_peak_g"] = aero
+    return Verdict(aero, e.whole_mission(aero < 0.05))
+
+
+@claim("tension_difference_signs", unit="lb", limit="> 0 (mean in the first half, minus the mean in the second)",
+       quote="Notice that during the first half of this phase, the differential cable tension forces T1 - T2 and "
+             "T3 - T4 are positive, whereas the same forces are negative during the second half of the phase.",
+       reason="the paper's words (the halves taken from 10 % to 45 % and 55 % to 90 % of the move)")
+def _tension_difference_signs(e: Evidence) -> Verdict:
+    if not e.paper:
+        return not_applicable("a property of the paper's move and geometry")
+    t, T, m = e.t, e.T, e.moves[0]
+    span = m["t1"] - m["t0"]
+    first = (t > m["t0"] + 0.1 * span) & (t < m["t0"] + 0.45 * span)
+    second = (t > m["t0"] + 0.55 * span) & (t < m["t1"] - 0.1 * span)
+    if first.any() and second.any() and e.reached(m["t1"]):
+        means = {k: (float(np.mean(a[first] - b[first])), float(np.mean(a[second] - b[second])))
+                 for k, (a, b) in {"T1_minus_T2": (T[1], T[2]), "T3_minus_T4": (T[3], T[4])}.items()}
+        value = min(min(v[0], -v[1]) for v in means.values())
+        status = HOLDS if value > 0 else FAILS
     else:
-        c["tension_sums_constant"] = _claim("tension_sums_constant", None, "%", None,
-                                            "the mission has no horizontal move", NOT_APPLICABLE)
-    aero = float(np.sqrt(s["ax4_aero"] ** 2 + s["ay4_aero"] ** 2 + s["az4_aero"] ** 2).max() / setup.P["g"])
-    c["load_aero_small"] = _claim("load_aero_small", aero, "g", "< 0.05",
-                                  "reading of 'negligible compared to the load weight': below 5 % of it",
-                                  whole_mission(aero < 0.05))
-    met["load_aero_specific_force_peak_g"] = aero
-    if paper:
-        m = moves[0]
-        span = m["t1"] - m["t0"]
-        first = (t > m["t0"] + 0.1 * span) & (t < m["t0"] + 0.45 * span)
-        second = (t > m["t0"] + 0.55 * span) & (t < m["t1"] - 0.1 * span)
-        if first.any() and second.any() and reached(m["t1"]):
-            means = {k: (float(np.mean(a[first] - b[first])), float(np.mean(a[second] - b[second])))
-                     for k, (a, b) in {"T1_minus_T2": (T[1], T[2]), "T3_minus_T4": (T[3], T[4])}.items()}
-            value = min(min(v[0], -v[1]) for v in means.values())
-            status = HOLDS if value > 0 else FAILS
-        else:
-            means, value, status = {}, None, NOT_REACHED
-        c["tension_difference_signs"] = _claim(
-            "tension_difference_signs", value, "lb", "> 0 (mean in the first half, minus the mean in the second)",
-            "the paper's words (the halves taken from 10 % to 45 % and 55 % to 90 % of the move)", status,
-            half_means_lb=means)
-    else:
-        c["tension_difference_signs"] = _claim("tension_difference_signs", None, "lb", None,
-                                               "a property of the paper's move and geometry", NOT_APPLICABLE)
+        means, value, status = {}, None, NOT_REACHED
+    return Verdict(value, status, extra={"half_means_lb": means})
+
+
+@claim("tension_difference_bound", unit="lb", limit="< 1100",
+       quote="This difference is bounded by approximately 0.5 ton.",
+       reason="the paper's 0.5 ton (1000 lb), +10 % for 'approximately'")
+def _tension_difference_bound(e: Evidence) -> Verdict:
+    T = e.T
     dT = float(np.abs(T[1] - T[2]).max())
-    c["tension_difference_bound"] = _claim("tension_difference_bound", dT, "lb", "< 1100",
-                                           "the paper's 0.5 ton (1000 lb), +10 % for 'approximately'",
-                                           whole_mission(dT < 1100.0))
-    met["T1_minus_T2_peak_lb"], met["T3_minus_T4_peak_lb"] = dT, float(np.abs(T[3] - T[4]).max())
+    e.metrics["T1_minus_T2_peak_lb"], e.metrics["T3_minus_T4_peak_lb"] = dT, float(np.abs(T[3] - T[4]).max())
+    return Verdict(dT, e.whole_mission(dT < 1100.0))
 
-    # --- D, the time step
-    rank = int(s["rank_D"].min())
-    c["D_full_rank"] = _claim("D_full_rank", rank, "-", "8 at every step (numerical rank of the 14 x 8 D)",
-                              "the paper's words", whole_mission(rank == signals.NU),
-                              sigma_min=float(np.nanmin(s["sigma_min_D"])))
-    met["D_rank_min"], met["D_sigma_min"] = rank, float(np.nanmin(s["sigma_min_D"]))
-    if cfg.system.cables == "inelastic":
-        drift = float(np.sum(s["len_drift"]))
-        c["time_step_accuracy"] = _claim(
-            "time_step_accuracy", drift, "ft", "< 0.1 (summed over the mission, before the projection)",
-            "reading of 'sufficient numerical accuracy': 0.1 % of the 50-ft cables; the sum of each step's "
-            "length error bounds what the paper's unstabilized integration accumulates",
-            whole_mission(drift < 0.1), time_step_s=setup.dt, per_step_max_ft=float(np.max(s["len_drift"])))
-        met["constraint_drift_sum_ft"] = drift
-    else:
-        c["time_step_accuracy"] = _claim("time_step_accuracy", None, "ft", None,
-                                         "elastic cables have no length constraints", NOT_APPLICABLE)
 
-    # --- the project's checks
-    moves_total = {ch: sum(g.change for g in segs if g.channel == ch) for ch in ("xbar", "ybar", "height")}
-    V = setup.trim.velocity
-    tgt = (x0 + moves_total["xbar"] + V[0] * cfg.mission.end_time_s,
-           y0 + moves_total["ybar"] + V[1] * cfg.mission.end_time_s, h0 + moves_total["height"])
+@claim("D_full_rank", unit="-", limit="8 at every step (numerical rank of the 14 x 8 D)",
+       quote="However, in all simulation runs carried out during this study, D was found to be full rank.",
+       reason="the paper's words")
+def _D_full_rank(e: Evidence) -> Verdict:  # noqa: N802 - the paper's D
+    rank = int(e.s["rank_D"].min())
+    smin = float(np.nanmin(e.s["sigma_min_D"]))
+    e.metrics["D_rank_min"], e.metrics["D_sigma_min"] = rank, smin
+    return Verdict(rank, e.whole_mission(rank == signals.NU), extra={"sigma_min": smin})
+
+
+@claim("time_step_accuracy", unit="ft", limit="< 0.1 (summed over the mission, before the projection)",
+       quote="A time step of 0.0125 s was found to result in sufficient numerical accuracy in satisfying the "
+             "kinematic constraints given by Eqs. (12) and (19).",
+       reason="reading of 'sufficient numerical accuracy': 0.1 % of the 50-ft cables; the sum of each step's "
+              "length error bounds what the paper's unstabilized integration accumulates")
+def _time_step_accuracy(e: Evidence) -> Verdict:
+    if e.cfg.system.cables != "inelastic":
+        return not_applicable("elastic cables have no length constraints")
+    drift = float(np.sum(e.s["len_drift"]))
+    e.metrics["constraint_drift_sum_ft"] = drift
+    return Verdict(drift, e.whole_mission(drift < 0.1), extra={
+        "time_step_s": e.setup.dt, "per_step_max_ft": float(np.max(e.s["len_drift"]))})
+
+
+# ---------------------------------------------------------------- the project's checks
+
+def _holds(ok: bool) -> str:
+    return HOLDS if ok else FAILS
+
+
+@check("final_position_error", unit="ft", limit="< 1",
+       reason="engineering choice: the load placed within a foot of its target at the end of the mission "
+              "(the paper states no such claim)")
+def _final_position_error(e: Evidence) -> Verdict:
+    s, cfg = e.s, e.cfg
+    moves_total = {ch: sum(g.change for g in e.segs if g.channel == ch) for ch in ("xbar", "ybar", "height")}
+    V = e.setup.trim.velocity
+    tgt = (e.x0 + moves_total["xbar"] + V[0] * cfg.mission.end_time_s,
+           e.y0 + moves_total["ybar"] + V[1] * cfg.mission.end_time_s, e.h0 + moves_total["height"])
     ef = math.sqrt((s["x4"][-1] - tgt[0]) ** 2 + (s["y4"][-1] - tgt[1]) ** 2 + (-s["z4"][-1] - tgt[2]) ** 2)
-    chk["final_position_error"] = _check(ef, "ft", "< 1", "engineering choice: the load placed within a foot "
-                                         "of its target at the end of the mission (the paper states no such claim)",
-                                         ef < 1.0 and complete)
-    met["final_position_error_ft"] = ef
-    if cfg.system.cables == "inelastic":
-        le = max(float(np.abs(s[f"len_err_{i}"]).max()) for i in (1, 2, 3, 4))
-        chk["cable_length_residual"] = _check(le, "ft", "< 1e-9", "twinlift projects the state onto the cable "
-                                              "constraints after each step (twinlift.model.project): rounding only",
-                                              le < 1e-9)
-        met["cable_length_residual_max_ft"] = le
-    smin = float(np.nanmin(s["sigma_min_D"]))
-    bound = cfg.mission.failure.min_singular_value
-    chk["D_sigma_min"] = _check(smin, "-", f"> {bound:g}", "the run-time check's bound "
-                                "(mission.failure.min_singular_value)", smin > bound)
-    _disturbance_metrics(met, s, setup)
+    e.metrics["final_position_error_ft"] = ef
+    return Verdict(ef, _holds(ef < 1.0 and e.complete))
+
+
+@check("cable_length_residual", unit="ft", limit="< 1e-9",
+       reason="twinlift projects the state onto the cable constraints after each step "
+              "(twinlift.model.project): rounding only")
+def _cable_length_residual(e: Evidence) -> Verdict | None:
+    if e.cfg.system.cables != "inelastic":
+        return None
+    le = max(float(np.abs(e.s[f"len_err_{i}"]).max()) for i in (1, 2, 3, 4))
+    e.metrics["cable_length_residual_max_ft"] = le
+    return Verdict(le, _holds(le < 1e-9))
+
+
+@check("D_sigma_min", unit="-", reason="the run-time check's bound (mission.failure.min_singular_value)")
+def _D_sigma_min(e: Evidence) -> Verdict:  # noqa: N802 - the paper's D
+    smin = float(np.nanmin(e.s["sigma_min_D"]))
+    bound = e.cfg.mission.failure.min_singular_value
+    return Verdict(smin, _holds(smin > bound), limit=f"> {bound:g}")
+
+
+@check("power_within_ratings", unit="hp",
+       reason="the UH-60A's ratings (twinlift/data/ratings.yaml: the transmission's is not verified); rotor shaft "
+              "power by the model's own rotor, before drive-train losses")
+def _power_within_ratings(e: Evidence) -> Verdict:
     from ..aero import ratings
     r = ratings.values()
-    peak = max(met["power_peak_hp_1"], met["power_peak_hp_2"])
-    chk["power_within_ratings"] = _check(
-        peak, "hp", f"< {min(r['transmission_hp'], r['engines_hp']):,.0f} (transmission {r['transmission_hp']:,.0f}, "
-        f"engines {r['engines_hp']:,.0f} shp)", "the UH-60A's ratings (twinlift/data/ratings.yaml: the transmission's "
-        "is not verified); rotor shaft power by the model's own rotor, before drive-train losses",
-        peak < min(r["transmission_hp"], r["engines_hp"]))
-    if setup.warnings:
-        card["warnings"] = list(setup.warnings)
+    peak = max(float(np.max(e.s[f"P_mr_{i}"] + e.s[f"P_tr_{i}"])) for i in (1, 2))  # = metrics power_peak_hp_i
+    rating = min(r["transmission_hp"], r["engines_hp"])
+    return Verdict(peak, _holds(peak < rating), limit=f"< {rating:,.0f} (transmission {r['transmission_hp']:,.0f}, "
+                                                      f"engines {r['engines_hp']:,.0f} shp)")
 
 
 def half_life(t, e, t0: float) -> float:

@@ -256,9 +256,10 @@ def _lost_row(exc: BaseException) -> dict:
         from distributed.scheduler import KilledWorker
     except ImportError:  # pragma: no cover
         KilledWorker = ()  # noqa: N806
+    from .worker import ERROR, WORKER_DIED
     if isinstance(exc, KilledWorker):
-        return {"failure_kind": "worker_died", "failure_cause": f"the workers flying it died ({one_line(exc)[:300]})"}
-    return {"failure_kind": "error", "failure_cause": f"{type(exc).__name__}: {one_line(exc)[:1000]}"}
+        return {"failure_kind": WORKER_DIED, "failure_cause": f"the workers flying it died ({one_line(exc)[:300]})"}
+    return {"failure_kind": ERROR, "failure_cause": f"{type(exc).__name__}: {one_line(exc)[:1000]}"}
 
 
 def collect(client, jobs: list[dict], on_result, stop: StopFlag, tick=None, retries: int = 2,

@@ -46,6 +46,11 @@ FIXED_LAST = ("all_paper_claims_hold", "trim_reused", "trim_s", "prepare_s", "fl
               "worker", "notices")
 #: columns that differ between two campaigns of the same samples (where and how fast)
 NON_RESULTS = ("trim_reused", "trim_s", "prepare_s", "flight_s", "wall_time_s", "worker")
+#: a row's failure_kind when the sample did not stop in flight: a twinlift.errors.FailureKind
+#: when a run-time check stopped it, Interrupted.KIND when a signal did; else no trim, a
+#: mission not valid with the sample's values, any other error (the traceback's last line),
+#: the workers died under it (campaign.execution)
+TRIM, CONFIG, ERROR, WORKER_DIED = "trim", "config", "error", "worker_died"
 MAX_TRIMS = 256        # trims kept per worker process
 MAX_BASES = 4          # base missions kept per worker process
 
@@ -272,7 +277,7 @@ def run_sample(job: dict) -> dict:
     -------
     dict
         {"row": row, "series": Parquet bytes or None}. The row: sample, complete,
-        failure_kind ('' when complete; trim, a RunFailure kind, config, error),
+        failure_kind ('' when complete; trim, a FailureKind, interrupted, config, error),
         failure_cause, failure_time_s, flown_s, the scorecard's metrics, claim.* and
         check.* statuses, all_paper_claims_hold, trim_reused, trim_s, prepare_s, flight_s,
         wall_time_s (s), worker, notices.
@@ -280,7 +285,7 @@ def run_sample(job: dict) -> dict:
     import numpy as np
 
     from ..flight import mission as mission_mod
-    from ..errors import ConfigError, TrimError, one_line
+    from ..errors import ConfigError, Interrupted, TrimError, one_line
     from ..flight.run import Run
     t0 = time.perf_counter()
     sample = int(job["sample"])
@@ -310,9 +315,9 @@ def run_sample(job: dict) -> dict:
                 row["flown_s"] = float(flight.steps * setup.dt)
                 if flight.failure is not None:
                     f = flight.failure
-                    row.update(failure_kind=f.kind or "run", failure_cause=f.cause, failure_time_s=f.time_s)
+                    row.update(failure_kind=str(f.kind), failure_cause=f.cause, failure_time_s=f.time_s)
                 elif flight.interrupted:
-                    row.update(failure_kind="interrupted", failure_cause=str(flight.interrupted),
+                    row.update(failure_kind=Interrupted.KIND, failure_cause=str(flight.interrupted),
                                failure_time_s=row["flown_s"])
                 try:
                     run = Run(m, setup, flight, wall_seconds=time.perf_counter() - t0, command=[])
@@ -320,18 +325,18 @@ def run_sample(job: dict) -> dict:
                 except Exception as exc:  # noqa: BLE001 - the scorecard of an odd run: recorded
                     cause = f"the scorecard failed: {type(exc).__name__}: {one_line(exc)}"
                     if flight.failure is None:
-                        row.update(failure_kind="error", failure_cause=cause)
+                        row.update(failure_kind=ERROR, failure_cause=cause)
                     else:
                         warnings.append(cause)
                 row["complete"] = bool(flight.complete and not row["failure_kind"])
                 if job.get("save_series"):
                     series = _series_bytes(flight, sample, job["source"], job["values"])
     except TrimError as exc:
-        row.update(failure_kind="trim", failure_cause=one_line(exc))
+        row.update(failure_kind=TRIM, failure_cause=one_line(exc))
     except ConfigError as exc:
-        row.update(failure_kind="config", failure_cause=one_line(exc))
+        row.update(failure_kind=CONFIG, failure_cause=one_line(exc))
     except Exception as exc:  # noqa: BLE001 - any failure of one sample is data, not the end
-        row.update(failure_kind="error", failure_cause=f"{type(exc).__name__}: {one_line(exc)}"[:2000])
+        row.update(failure_kind=ERROR, failure_cause=f"{type(exc).__name__}: {one_line(exc)}"[:2000])
     row.update(timing)
     row["trim_reused"] = bool(reused)
     row["wall_time_s"] = time.perf_counter() - t0

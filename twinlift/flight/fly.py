@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import signals
-from ..errors import RunFailure
+from ..errors import FailureKind, RunFailure
 from ..io import results
 from . import simulate
 from .monitor import Monitor, singular_values
@@ -105,7 +105,7 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     if failure is None:
         if not np.all(np.isfinite(s[:signals.NX])):
             failure = RunFailure("non-finite state at the end of the last step (the closed loop diverged)",
-                                 done * setup.dt, last_good, "non_finite", t_good)
+                                 done * setup.dt, last_good, FailureKind.NON_FINITE, t_good)
         else:  # the last row: the state the run ended in (t_end, or the interruption)
             t = np.array([done * setup.dt])
             _, out, X, airs, yc = chunk(s, t, final=True)
