@@ -20,6 +20,8 @@ import pytest
 
 from conftest import BIN, EX, LIFT
 from twinlift import compiled
+from twinlift.compiled import background, build
+from twinlift.compiled import cache as cache_mod
 
 pytestmark = pytest.mark.skipif(compiled.compiler() is None, reason="needs a C compiler")
 
@@ -55,17 +57,17 @@ def tiered(tmp_path, monkeypatch):
     monkeypatch.setenv("TWINLIFT_CACHE", str(cache))
     monkeypatch.setenv("TWINLIFT_TIERED", "1")
     monkeypatch.delenv("TWINLIFT_CFLAGS", raising=False)
-    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 0.0)
-    monkeypatch.setattr(compiled, "LOG", compiled.CompileLog())
+    monkeypatch.setattr(background, "BACKGROUND_DELAY_S", 0.0)
+    monkeypatch.setattr(cache_mod, "LOG", compiled.CompileLog())
     loaded = []
-    real_load = compiled._load
+    real_load = cache_mod._load
 
     def load(lib, name, key, expect=None):
         f = real_load(lib, name, key, expect)
         if f is not None:
             loaded.append(lib)
         return f
-    monkeypatch.setattr(compiled, "_load", load)
+    monkeypatch.setattr(cache_mod, "_load", load)
     cc = compiled.compiler()
     lib1, _ = compiled.library_path("tier_probe", "probe", cc, compiled.FLAGS)
     lib0, _ = compiled.library_path("tier_probe", "probe", cc, compiled.TIER0_FLAGS)
@@ -77,23 +79,23 @@ def test_a_cold_cache_flies_on_O0_and_the_background_installs_O1(tiered):
     x = [0.3, -1.2, 2.5]
     want = np.array(_parts().glue(_parts().functions())(x)).ravel()   # CasADi's VM
     f0 = compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
-    (name, lib, pid), = compiled.LOG.tier0
+    (name, lib, pid), = cache_mod.LOG.tier0
     assert (name, lib, loaded) == ("tier_probe", lib1, [lib0]) and pid
     assert _record(lib0)["flags"][0] == "-O0"
     np.testing.assert_allclose(np.array(f0(x)).ravel(), want, rtol=1e-14)
     assert _wait_for(lambda: lib1.exists() and not list(cache.glob(".build-*"))), "no -O1 library"
     assert _record(lib1)["flags"] == list(compiled.FLAGS)
     f1 = compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
-    assert loaded[-1] == lib1 and len(compiled.LOG.tier0) == 1        # no second -O0 build
+    assert loaded[-1] == lib1 and len(cache_mod.LOG.tier0) == 1        # no second -O0 build
     assert np.array_equal(np.array(f1(x)).ravel(), np.array(f0(x)).ravel())   # to the last bit
     assert sorted(p.name for p in cache.iterdir() if p.name.startswith(".")) == []
 
 
 def test_the_background_waits_for_its_run_then_builds(tiered, monkeypatch):
     cache, lib0, lib1, loaded = tiered
-    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 4.0)
+    monkeypatch.setattr(background, "BACKGROUND_DELAY_S", 4.0)
     compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
-    (_, _, pid), = compiled.LOG.tier0
+    (_, _, pid), = cache_mod.LOG.tier0
     time.sleep(1.5)
     assert not lib1.exists()                   # this process still runs: it waits ...
     os.kill(pid, 0)
@@ -102,16 +104,16 @@ def test_the_background_waits_for_its_run_then_builds(tiered, monkeypatch):
 
 def test_a_lost_background_build_is_started_again(tiered, monkeypatch):
     cache, lib0, lib1, loaded = tiered
-    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 60.0)
+    monkeypatch.setattr(background, "BACKGROUND_DELAY_S", 60.0)
     compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
-    (_, _, pid), = compiled.LOG.tier0
+    (_, _, pid), = cache_mod.LOG.tier0
     os.kill(pid, signal.SIGKILL)
-    assert _wait_for(lambda: not compiled._lock_busy(lib1), 10)
-    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 0.0)
+    assert _wait_for(lambda: not build.lock_busy(lib1), 10)
+    monkeypatch.setattr(background, "BACKGROUND_DELAY_S", 0.0)
     compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)   # -O0 loaded, build restarted
-    assert loaded == [lib0, lib0] and len(compiled.LOG.tier0) == 2 and compiled.LOG.tier0[1][2] != pid
+    assert loaded == [lib0, lib0] and len(cache_mod.LOG.tier0) == 2 and cache_mod.LOG.tier0[1][2] != pid
     assert _wait_for(lambda: lib1.exists() and len(list(cache.glob(".build-*"))) <= 1)
-    compiled._clear_stale_builds(cache)        # the killed build's folder: its owner is gone
+    build.clear_stale_builds(cache)        # the killed build's folder: its owner is gone
     assert list(cache.glob(".build-*")) == [] and not list(cache.glob(".regen-*"))
 
 
@@ -119,20 +121,20 @@ def test_a_build_lost_twice_is_done_in_the_foreground(tiered, monkeypatch):
     """A background build that keeps failing must not cost every run a -O0 rebuild: the
     second loss builds -O1 in the run itself, where a failure gets its notice."""
     cache, lib0, lib1, loaded = tiered
-    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 60.0)
+    monkeypatch.setattr(background, "BACKGROUND_DELAY_S", 60.0)
     for _ in range(2):
         compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
-        os.kill(compiled.LOG.tier0[-1][2], signal.SIGKILL)
-    assert len(compiled.LOG.tier0) == 2 and not compiled.LOG.misses[1:]
+        os.kill(cache_mod.LOG.tier0[-1][2], signal.SIGKILL)
+    assert len(cache_mod.LOG.tier0) == 2 and not cache_mod.LOG.misses[1:]
     compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
-    assert loaded[-1] == lib1 and len(compiled.LOG.tier0) == 2 and len(compiled.LOG.misses) == 2
+    assert loaded[-1] == lib1 and len(cache_mod.LOG.tier0) == 2 and len(cache_mod.LOG.misses) == 2
     assert _record(lib1)["flags"] == list(compiled.FLAGS)
 
 
 def test_no_tiers_for_campaigns_explicit_flags_or_when_turned_off(tiered, monkeypatch):
     cache, lib0, lib1, loaded = tiered
     compiled.compile_cached("tier_probe", "probe", _parts)                # tiered=False: -O1 at once
-    assert loaded == [lib1] and not lib0.exists() and compiled.LOG.tier0 == []
+    assert loaded == [lib1] and not lib0.exists() and cache_mod.LOG.tier0 == []
     monkeypatch.setenv("TWINLIFT_TIERED", "0")
     assert not compiled.tiering()
     monkeypatch.setenv("TWINLIFT_TIERED", "1")
@@ -188,7 +190,7 @@ def test_an_error_in_meanwhile_ends_the_build_and_is_not_taken_for_a_compile_fai
     with pytest.raises(type(error)) as got:
         compiled.compile_cached("tier_probe", "probe", _parts, meanwhile=trim)
     assert got.value is error                        # not a VM fallback with a "compilation failed"
-    assert compiled.LOG.fallbacks == [] and not lib1.exists() and not list(cache.glob(".build-*"))
+    assert cache_mod.LOG.fallbacks == [] and not lib1.exists() and not list(cache.glob(".build-*"))
 
 
 def test_a_run_during_the_background_build_flies_on_O0_with_a_notice_and_restarts_nothing(
@@ -197,12 +199,12 @@ def test_a_run_during_the_background_build_flies_on_O0_with_a_notice_and_restart
     for this process (delay_s) but already holds the -O1 library's lock, so the -O0
     library is used again and the build is not taken for lost (no second build, no marker)."""
     cache, lib0, lib1, loaded = tiered
-    monkeypatch.setattr(compiled, "BACKGROUND_DELAY_S", 6.0)
+    monkeypatch.setattr(background, "BACKGROUND_DELAY_S", 6.0)
     compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
-    assert _wait_for(lambda: compiled._lock_busy(lib1), 4.0)    # taken before its wait ends
+    assert _wait_for(lambda: build.lock_busy(lib1), 4.0)    # taken before its wait ends
     with caplog.at_level("WARNING", logger="twinlift"):
         compiled.compile_cached("tier_probe", "probe", _parts, tiered=True)
-    assert loaded == [lib0, lib0] and len(compiled.LOG.tier0) == 1
+    assert loaded == [lib0, lib0] and len(cache_mod.LOG.tier0) == 1
     assert not lib0.with_name(lib0.name + ".restarted").exists()
     assert any("flying on the quick -O0 build" in r.getMessage() for r in caplog.records)
     assert _wait_for(lambda: lib1.exists() and not list(cache.glob(".build-*")), 60)
@@ -217,8 +219,8 @@ def test_a_library_installed_while_the_O0_one_was_loaded_is_used_at_once(tiered,
     cc = compiled.compiler()
     _, key1 = compiled.library_path("tier_probe", "probe", cc, compiled.FLAGS)
     with caplog.at_level("WARNING", logger="twinlift"):
-        f = compiled._tiered("tier_probe", "probe", _parts, cc, lib1, key1, time.perf_counter(), None)
-    assert loaded[-2:] == [lib0, lib1] and len(compiled.LOG.tier0) == 1
+        f = cache_mod._tiered("tier_probe", "probe", _parts, cc, lib1, key1, time.perf_counter(), None)
+    assert loaded[-2:] == [lib0, lib1] and len(cache_mod.LOG.tier0) == 1
     assert not any("still running" in r.getMessage() for r in caplog.records)
     x = [0.3, -1.2, 2.5]
     np.testing.assert_array_equal(np.array(f(x)).ravel(), np.array(compiled.compile_cached(

@@ -196,7 +196,7 @@ def test_an_interrupt_swallowed_during_set_up_still_stops_the_run(tmp_path, monk
     step's graph is built can be swallowed (seen in about one cold compile in three). The run
     must still stop before flying, at the next checkpoint of the compile or at the latest
     before the flight, with the same one line and exit 130."""
-    from twinlift import compiled
+    from twinlift import notices
     calls = []
 
     def prepare(self, *a, **k):
@@ -206,7 +206,7 @@ def test_an_interrupt_swallowed_during_set_up_still_stops_the_run(tmp_path, monk
         except BaseException:   # what the conversion code does with it
             pass
         calls.append("swallowed")
-        compiled.checkpoint()   # the compile's next step
+        notices.checkpoint()    # the compile's next step
         calls.append("not stopped")
         raise AssertionError("the swallowed interrupt was not raised again")
     monkeypatch.setattr(mission.Mission, "prepare", prepare)
@@ -216,7 +216,7 @@ def test_an_interrupt_swallowed_during_set_up_still_stops_the_run(tmp_path, monk
     assert calls == ["swallowed"]
     assert capsys.readouterr().err.endswith("interrupted by SIGINT before flying (in the trim or set-up); "
                                             "nothing written, the output folder is as it was\n")
-    assert compiled.checkpoint is compiled._no_checkpoint      # the hook is put back
+    assert notices.installed("checkpoint") is None              # the hook is put back
     assert not (tmp_path / "out").exists()
 
 

@@ -26,7 +26,8 @@ import numpy as np
 import pytest
 
 from conftest import BIN, EX
-from twinlift import compiled, model
+from twinlift import compiled, model, notices
+from twinlift.compiled import build
 from twinlift.model import params
 from twinlift.errors import ConfigError
 
@@ -222,7 +223,7 @@ def test_5_a_damaged_cache_entry_is_rebuilt_with_a_notice(tmp_path, monkeypatch,
     else:
         lib.with_name(lib.name + ".json").unlink()
     caplog.set_level("WARNING", logger="twinlift")
-    compiled._SAID.clear()
+    notices._SAID.clear()
     g2 = compiled.compile_function(f)  # would be SIGBUS, SIGSEGV or "internal error" untested
     np.testing.assert_array_equal(np.array(g2([0.1, 0.2, 0.3])).ravel(), want)
     notes = [r.getMessage() for r in caplog.records if "is not usable" in r.getMessage()]
@@ -246,13 +247,13 @@ def test_5_processes_needing_the_same_library_compile_it_once(tmp_path, monkeypa
                           "value": float(g([0.1, 0.2, 0.3])[1])}))
     """)
     env = dict(os.environ, TWINLIFT_CACHE=str(cache))
-    with compiled._build_lock(lib):
+    with build.build_lock(lib):
         proc = subprocess.Popen([sys.executable, "-c", child], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                 text=True, env=env)
         time.sleep(2.0)
         assert proc.poll() is None, proc.communicate()   # it waits for the lock ...
         f = _small_function()
-        compiled._build(ca.Function("lock_probe", f.sx_in(), f.call(f.sx_in())), "lock_probe", cc, flags, lib, key)
+        build.build_library(ca.Function("lock_probe", f.sx_in(), f.call(f.sx_in())), "lock_probe", cc, flags, lib, key)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 0, err
     rep = json.loads(out)

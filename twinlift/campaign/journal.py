@@ -18,7 +18,6 @@ own files are removed, nothing else).
 from __future__ import annotations
 
 import errno
-import fcntl
 import json
 import os
 import re
@@ -85,6 +84,7 @@ class CampaignFolder:
         p = self.path
         if p.exists() and not p.is_dir():
             raise ConfigError(f"{self.what} {self.given}: exists and is not a folder")
+        import fcntl  # POSIX (Linux, macOS): twinlift runs there only (README)
         for _ in range(3):
             try:
                 p.mkdir(parents=True, exist_ok=True)

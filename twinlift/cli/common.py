@@ -15,6 +15,7 @@ import sys
 import threading
 import warnings
 
+from .. import notices
 from ..errors import EXIT_INTERNAL, Interrupted, TwinliftError, one_line
 
 
@@ -54,9 +55,8 @@ class Signals:
         self._old = {}
 
     def __enter__(self):
-        from .. import compiled
-        self._checkpoint = compiled.checkpoint
-        compiled.checkpoint = self.check
+        self._hooks = notices.hooked(checkpoint=self.check)
+        self._hooks.__enter__()
         if threading.current_thread() is threading.main_thread():
             for sig in (signal.SIGINT, signal.SIGTERM):
                 self._old[sig] = signal.getsignal(sig)
@@ -88,7 +88,7 @@ class Signals:
 
     def check(self) -> None:
         """Raise the Interrupted of a signal whose exception was swallowed (see flying());
-        the compile calls it between its steps (compiled.checkpoint)."""
+        the compile calls it between its steps (twinlift.notices.checkpoint)."""
         if self.pending and not self.reason:
             raise Interrupted(f"interrupted by {self.pending}", self.pending)
 
@@ -96,15 +96,14 @@ class Signals:
         return self.reason
 
     def __exit__(self, *exc):
-        from .. import compiled
-        compiled.checkpoint = self._checkpoint
+        self._hooks.__exit__(None, None, None)
         for sig, h in self._old.items():
             signal.signal(sig, h if h is not None else signal.SIG_DFL)
 
 
 class Preload:
     """Imports `modules` in a thread while a cold compile leaves the main thread waiting
-    for the compiler (twinlift.compiled.waiting): the results' writers need pandas and
+    for the compiler (twinlift.notices.waiting): the results' writers need pandas and
     matplotlib, about 1 s of imports. Started only then: beside the trim or the graph
     building it would only compete for the interpreter. join() before forking
     (results.CsvWriter): a fork while a thread holds an import lock could leave the child
@@ -115,14 +114,12 @@ class Preload:
         self.thread = None
 
     def __enter__(self):
-        from .. import compiled
-        self._previous = compiled.waiting
-        compiled.waiting = self.start
+        self._hooks = notices.hooked(waiting=self.start)
+        self._hooks.__enter__()
         return self
 
     def __exit__(self, *exc):
-        from .. import compiled
-        compiled.waiting = self._previous
+        self._hooks.__exit__(None, None, None)
         self.join()
         return False
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import compiled, config, signals
+from .. import config, notices, signals
 from ..aero import bar, load, uh60
 from ..aero.frames import DEG
 from ..air import points as air_data
@@ -210,7 +210,7 @@ class Mission:
         setup.air = air_data.provider(setup)
         setup.warnings = preflight_warnings(setup)
         for w in setup.warnings:
-            compiled.notice(f"twinlift: warning: {self.source}: {w}")
+            notices.notice(f"twinlift: warning: {self.source}: {w}")
         return setup
 
     def run(self, progress=False, stop=None, sinks=(), path: str = "fused", setup: "Setup | None" = None):

@@ -24,7 +24,6 @@ Guarantees (README "Robustness"):
 from __future__ import annotations
 
 import errno
-import fcntl
 import hashlib
 import json
 import os
@@ -148,6 +147,7 @@ class OutputFolder:
             self._created_parents.append(m)
 
     def _lock(self) -> None:
+        import fcntl  # POSIX (Linux, macOS): twinlift runs there only (README)
         for _ in range(20):
             fd = os.open(self._lock_path, os.O_RDWR | os.O_CREAT, 0o644)
             try:
