@@ -223,3 +223,47 @@ def test_import_twinlift_stays_light():
     mods, heavy = out.splitlines()
     assert mods == str(["twinlift", "twinlift._legacy", "twinlift.errors", "twinlift.version"]), mods
     assert heavy == "[]"
+
+
+# ---------------------------------------------------------------- what an install holds and runs
+
+def _pyproject() -> dict:
+    tomllib = pytest.importorskip("tomllib", reason="tomllib is Python 3.11+")
+    return tomllib.loads((ROOT / "pyproject.toml").read_text())
+
+
+def test_every_package_folder_is_shipped():
+    """pyproject.toml lists packages by hand: a subpackage missing there is missing from an
+    installed wheel (and only the installed-package check of CI would notice)."""
+    listed = set(_pyproject()["tool"]["setuptools"]["packages"])
+    folders = {".".join(d.relative_to(ROOT).parts) for d in PACKAGE.rglob("*")
+               if d.is_dir() and (d / "__init__.py").is_file()}
+    assert folders - listed == set()
+
+
+def test_every_console_script_takes_version_and_python_m_twinlift_knows_them(capsys):
+    """Each entry point of [project.scripts] is a tool of twinlift.cli.TOOLS (what `python -m
+    twinlift` lists and dispatches), and `--version` prints its name and the versions."""
+    from twinlift import __version__
+    from twinlift.cli import TOOLS
+    scripts = _pyproject()["project"]["scripts"]
+    assert {f"twinlift-{k}": f"{mod}:main" for k, (mod, _) in TOOLS.items()} == scripts
+    for script, target in scripts.items():
+        mod, _, fn = target.partition(":")
+        with pytest.raises(SystemExit) as done:
+            rc = getattr(importlib.import_module(mod), fn)(["--version"])
+            raise SystemExit(rc)   # a tool that catches argparse's exit returns the status
+        assert done.value.code in (0, None), script
+        out = capsys.readouterr().out
+        assert out.startswith(f"{script} (twinlift {__version__}, CasADi "), (script, out)
+
+
+def test_python_m_twinlift_lists_and_dispatches():
+    run = [sys.executable, "-m", "twinlift"]
+    listing = subprocess.run(run, capture_output=True, text=True, cwd=ROOT, timeout=60)
+    from twinlift.cli import TOOLS
+    assert listing.returncode == 0 and all(f"  {t} " in listing.stdout for t in TOOLS)
+    eq = subprocess.run([*run, "equations"], capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert eq.returncode == 0 and eq.stdout.startswith("kinematics ")   # the tool's own listing
+    bad = subprocess.run([*run, "simm"], capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "did you mean 'sim'?" in bad.stderr

@@ -564,3 +564,31 @@ def test_interrupt_from_python_raises_interrupted_and_resume_finishes(tmp_path):
     res = c.run(tmp_path / "out", workers=2, resume=True, progress=False)
     assert list(res.runs["sample"]) == list(range(12))
     assert sorted(_journal_ids(tmp_path / "out")) == list(range(12))
+
+
+@pytest.mark.parametrize("nx,ny", [(1, 1), (2, 1), (1, 3), (9, 7)])
+def test_the_envelope_figure_is_drawn_inside_its_bounds_with_units_on_its_axes(nx, ny):
+    """Small grids once cut the legend off at the right edge: every text of the figure (the
+    legend with three failure kinds, the axis labels, the title, the cells) lies inside the
+    figure once drawn; the axes name the varied keys with their units."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    kinds = ["", "saturation", "attitude", "non_finite"]
+    rows = [{"sample": k, "m4": 600.0 + 50 * i, "atmosphere.wind.speed_kt": 5.0 * j, "complete": (i + j) % 4 == 0,
+             "failure_kind": kinds[(i + j) % 4], "failure_cause": "", "flown_s": 10.0, "overshoot_ft": 1.0,
+             "failure_time_s": float("nan") if (i + j) % 4 == 0 else 4.2}
+            for k, (i, j) in enumerate((i, j) for i in range(nx) for j in range(ny))]
+    df = report.runs_frame(rows, ["m4", "atmosphere.wind.speed_kt"])
+    f = report.fig_envelope(df, ["m4", "atmosphere.wind.speed_kt"], "overshoot_ft", "campaign_envelope")
+    FigureCanvasAgg(f)
+    renderer = f.canvas.get_renderer()
+    f.draw(renderer)
+    box = f.bbox
+    ax = f.axes[0]
+    assert ax.get_xlabel() == "m4 (slug)" and ax.get_ylabel() == "atmosphere.wind.speed_kt (kt)"
+    texts = [ax.xaxis.label, ax.yaxis.label, ax.title, *ax.texts, *ax.get_xticklabels(), *ax.get_yticklabels()]
+    (legend,) = f.legends
+    assert len(legend.get_texts()) == 1 + len({r["failure_kind"] for r in rows} - {""})
+    for artist in [legend, *texts]:
+        e = artist.get_window_extent(renderer)
+        assert box.x0 - 0.5 <= e.x0 and e.x1 <= box.x1 + 0.5 and box.y0 - 0.5 <= e.y0 and e.y1 <= box.y1 + 0.5, \
+            (artist, e, box)

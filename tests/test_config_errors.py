@@ -325,3 +325,55 @@ def test_debug_shows_the_traceback(tmp_path, monkeypatch, capsys):
     assert err.strip().splitlines()[-1] == (
         "twinlift-sim: " + str(ROOT / "examples" / "paper_mission.yaml")
         + " (--set m4=-1): system.parameters.m4: expected a number from 1 to 100000 (slug: a 32-lb to a 3.2-million-lb body), got -1")
+
+
+def test_the_documented_choices_of_each_key_are_the_ones_accepted():
+    """docs/mission.md's table names, in backticks, the choices of each key that takes one of
+    a few words (it once said `nothing` where the schema takes `none`): the same set as the
+    schema's Literal."""
+    import re
+    import typing
+
+    from twinlift.config import schema
+    rows = {m.group(1): m.group(2) for m in re.finditer(r"^\| `([\w.]+)` \| (.*?) \|[^|]*\|$",
+                                                        (ROOT / "docs" / "mission.md").read_text(), re.M)}
+    checked = 0
+    for section, model in (("system", schema.System), ("atmosphere", schema.Atmosphere),
+                           ("mission", schema.FlightPlan)):
+        for name, field in model.model_fields.items():
+            if typing.get_origin(field.annotation) is not typing.Literal:
+                continue
+            key = f"{section}.{name}"
+            assert key in rows, f"docs/mission.md has no row for {key}"
+            words = set(re.findall(r"`([a-z][a-z0-9_]*)`", rows[key]))
+            assert words == set(typing.get_args(field.annotation)), (key, words)
+            checked += 1
+    assert checked >= 6   # cables, rotor_model, controller_knows, integrator, plant_flapping, controller_rotor
+
+
+def test_a_python_override_is_named_as_the_python_call_not_as_set(tmp_path):
+    """An error caused by an override given from Python names the call that gave it (the
+    user typed no --set); the command-line tools, which pass config.CLI, keep --set."""
+    from twinlift import ConfigError, Mission, config
+    path = tmp_path / "m.yaml"
+    path.write_text("mission:\n  end_time_s: 2\n")
+    m = Mission.from_yaml(path)
+    with pytest.raises(ConfigError) as e:
+        m.with_overrides({"m44": 1})
+    assert str(e.value) == (f"{path}: with_overrides({{'m44': 1}}): unknown name 'm44' (did you mean 'm4'?); "
+                            "expected a parameter (m1 ... g), rho, or a key path such as mission.time_step_s")
+    with pytest.raises(ConfigError) as e:
+        m.with_overrides({"m4": -1.0})
+    assert str(e.value).startswith(f"{path} (with_overrides({{'m4': -1.0}})): system.parameters.m4: expected a "
+                                   "number from 1 to 100000")
+    with pytest.raises(ConfigError) as e:
+        Mission.from_yaml(path, ["mission.time_step_s=0"])
+    assert str(e.value) == (f"{path} (Mission.from_yaml(..., overrides=['mission.time_step_s=0'])): "
+                            "mission.time_step_s: expected a number > 0, got 0")
+    with pytest.raises(ConfigError) as e:
+        Mission.from_dict({}, "<dict>", {"rho": None})
+    assert str(e.value).startswith("<dict> (Mission.from_dict(..., overrides={'rho': None})): "
+                                   "system.air_density_slug_ft3: expected a number")
+    with pytest.raises(ConfigError) as e:
+        Mission.from_yaml(path, ["m4=-1"], given=config.CLI)
+    assert str(e.value).startswith(f"{path} (--set m4=-1): system.parameters.m4: expected a number")

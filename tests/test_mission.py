@@ -79,9 +79,28 @@ def test_save_writes_every_file_and_refuses_a_used_folder(paper_run, tmp_path):
     import pyarrow.parquet as pqm
     field = pqm.read_schema(tmp_path / "r" / "timeseries.parquet").field("T1")
     assert field.metadata[b"unit"] == b"lb"
+    assert pd.read_parquet(tmp_path / "r" / "timeseries.parquet").attrs["units"] == paper_run.series.attrs["units"]
     with pytest.raises(ConfigError, match="exists and is not empty"):
         paper_run.save(tmp_path / "r")
     assert (tmp_path / "r" / "fig05_load_x.svg").read_text().startswith("<?xml")
+
+
+def test_the_units_survive_pandas_read_parquet(tmp_path):
+    """pandas' own reader gives the units in .attrs["units"] (pandas keeps attrs in the
+    schema's PANDAS_ATTRS entry), the same as each field's metadata and column_units(); the
+    other schema metadata stays."""
+    import json
+
+    import pyarrow.parquet as pqm
+    cols = list(results.columns())
+    path = results.write_parquet(tmp_path / "s.parquet", np.arange(3.0 * len(cols)).reshape(3, len(cols)),
+                                 metadata={"twinlift": {"complete": True}})
+    df = pd.read_parquet(path)
+    assert list(df.columns) == cols and df.attrs["units"] == results.column_units()
+    assert df.attrs["units"]["T1"] == "lb" and df.attrs["units"]["t"] == "s"
+    schema = pqm.read_schema(path)
+    assert {n: schema.field(n).metadata[b"unit"].decode() for n in cols} == df.attrs["units"]
+    assert json.loads(schema.metadata[b"twinlift"]) == {"complete": True}
 
 
 def test_python_api_example_runs(tmp_path):

@@ -35,6 +35,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..config import CLI
 from ..errors import ConfigError, Interrupted, TwinliftError, one_line
 from . import journal as journal_mod
 from . import report, sampling
@@ -237,7 +238,7 @@ class Campaign:
 
     def mission(self, sample: int):
         """The sample's mission (twinlift.Mission), validated."""
-        return self.base().with_overrides(self.overrides(sample))
+        return self.base().with_overrides(self.overrides(sample), given=CLI)
 
     def validate(self) -> list:
         """Validate every sample's mission (before anything flies).
@@ -257,7 +258,7 @@ class Campaign:
         structures: dict = {}
         for i in range(self.size):
             try:
-                m = base.with_overrides(self.overrides(i))
+                m = base.with_overrides(self.overrides(i), given=CLI)
             except ConfigError as exc:
                 raise ConfigError(f"{self.source}: sample {i}: {exc}") from None
             c = m.config

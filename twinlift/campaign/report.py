@@ -270,7 +270,7 @@ def fig_against(df, name: str, metrics: list[str], title: str):
             if w.any():
                 ax.plot(x[w], np.full(w.sum(), 0.03), "x", ms=5, color=col, transform=bottom, label=f"stopped: {kind}")
         ax.set_ylabel(m, fontsize=8)
-        ax.set_xlabel(name, fontsize=8)
+        ax.set_xlabel(axis_label(name), fontsize=8)
         if labels is not None:
             ax.set_xticks(range(len(labels)), [lab[:12] for lab in labels], fontsize=7, rotation=30)
         ax.tick_params(labelsize=7)
@@ -296,7 +296,9 @@ def fig_envelope(df, axes: list[str], metric: str | None, title: str):
     ys, yl = _positions(list(df[yname])) if yname else (np.zeros(len(df)), None)
     ux, uy = np.unique(xs[np.isfinite(xs)]), np.unique(ys[np.isfinite(ys)])
     colors = _kind_colors(df)
-    f = Figure(figsize=(max(5.0, 1.05 * len(ux) + 2.2), max(2.6, 0.75 * len(uy) + 1.8)))
+    # constrained layout: the legend (outside the axes, right) and the labels are fitted
+    # inside the figure whatever the grid's size, the axes take what is left
+    f = Figure(figsize=(max(5.0, 1.05 * len(ux) + 2.2) + 1.2, max(2.6, 0.75 * len(uy) + 1.8)), layout="constrained")
     ax = f.add_subplot()
     ok = df["complete"].fillna(False).astype(bool).to_numpy()
     kinds = df["failure_kind"].fillna("").to_numpy()
@@ -327,15 +329,21 @@ def fig_envelope(df, axes: list[str], metric: str | None, title: str):
     ax.set_xticks(range(len(ux)), [xl[int(v)] for v in ux] if xl else [f"{v:g}" for v in ux], fontsize=8)
     ax.set_yticks(range(len(uy)), ([yl[int(v)] for v in uy] if yl else [f"{v:g}" for v in uy]) if yname else [""],
                   fontsize=8)
-    ax.set_xlabel(xname, fontsize=9)
+    ax.set_xlabel(axis_label(xname), fontsize=9)
     if yname:
-        ax.set_ylabel(yname, fontsize=9)
+        ax.set_ylabel(axis_label(yname), fontsize=9)
     handles = [Patch(color=COMPLETE_COLOR, label="complete" + (f" ({metric}, median)" if metric else ""))]
     handles += [Patch(color=c, label=f"stopped: {k} (time)") for k, c in colors.items()]
-    ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    f.legend(handles=handles, fontsize=7, loc="outside right upper")
     ax.set_title(f"{title}: flight envelope ({int(ok.sum())} of {len(df)} complete)", fontsize=9)
-    f.subplots_adjust(left=0.12, right=0.72, bottom=0.15, top=0.9)
     return f
+
+
+def axis_label(name: str) -> str:
+    """A varied name with its unit, for an axis: "m4 (slug)", "atmosphere.wind.speed_kt (kt)"."""
+    from ..config.overrides import unit
+    u = unit(name)
+    return f"{name} ({u})" if u else name
 
 
 def figures(df, names: list[str], grid_names: list[str], metrics: list[str], title: str) -> dict:

@@ -285,6 +285,7 @@ def run_sample(job: dict) -> dict:
     import numpy as np
 
     from ..flight import mission as mission_mod
+    from ..config import CLI  # the sample's overrides are --set items (Campaign.set_items)
     from ..errors import ConfigError, Interrupted, TrimError, one_line
     from ..flight.run import Run
     t0 = time.perf_counter()
@@ -299,7 +300,7 @@ def run_sample(job: dict) -> dict:
     try:
         with collecting_notices(notices), np.errstate(all="ignore"):
             base = base_mission(job["doc"], job["source"], job.get("doc_key"))
-            m = base.with_overrides(job["overrides"])
+            m = base.with_overrides(job["overrides"], given=CLI)
             t1 = time.perf_counter()
             try:
                 reused = _trimmed(m)
@@ -354,9 +355,11 @@ def warm(job: dict, pool: bool = True) -> dict:
     pooling = pooled_steppers if pool else contextlib.nullcontext
     try:
         import numpy as np
+
+        from ..config import CLI
         with collecting_notices([]), np.errstate(all="ignore"):
             base = base_mission(job["doc"], job["source"], job.get("doc_key"))
-            m = base.with_overrides(job["overrides"])
+            m = base.with_overrides(job["overrides"], given=CLI)
             try:
                 _trimmed(m)
                 with pooling():

@@ -60,11 +60,12 @@ def _body(args) -> int:
     from .. import artifacts
     from ..linear import twin, modes
     from ..errors import OutputError
+    from .. import config
     from ..flight.mission import Mission
     from ..io.results import json_text
 
     loops = _loops(args.loops)
-    mission = Mission.from_yaml(args.mission, args.sets)
+    mission = Mission.from_yaml(args.mission, args.sets, given=config.CLI)
     artifacts.manifest()
     op = twin.operating_point(mission)
     lins = {lp: twin.linearize(mission, lp, args.inputs, args.basis, op=op) for lp in loops}

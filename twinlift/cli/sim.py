@@ -51,6 +51,7 @@ def _run(args) -> int:
     from .. import artifacts
     from ..io import results
     from ..errors import ConfigError, Interrupted
+    from .. import config
     from ..flight.mission import Mission
     from ..io.outdir import OutputFolder
     from ..io.progress import ProgressBar
@@ -59,7 +60,7 @@ def _run(args) -> int:
     t_start = time.perf_counter()
     with common.Signals() as sig, common.Preload(("pandas", "pyarrow.parquet", "matplotlib.figure",
                                                   "matplotlib.backends.backend_agg")) as loading:
-        mission = Mission.from_yaml(args.mission, args.set)
+        mission = Mission.from_yaml(args.mission, args.set, given=config.CLI)
         o = mission.config.output
         if args.dpi is not None and not 30 <= args.dpi <= 600:
             raise ConfigError(f"--dpi {args.dpi}: expected a number from 30 to 600")

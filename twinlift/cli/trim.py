@@ -203,10 +203,11 @@ def format_twin_table(d: dict, source: str, P: dict, cables: str, limits) -> str
 def run_mission(args) -> int:
     """MISSION.yaml: the twin-lift trim; prints a table beside Table 2, or JSON."""
     from .. import artifacts
+    from .. import config
     from ..flight.mission import Mission
     from ..io.results import json_text
 
-    mission = Mission.from_yaml(args.mission, args.sets)
+    mission = Mission.from_yaml(args.mission, args.sets, given=config.CLI)
     artifacts.manifest()
     result = mission.trim(enforce_limits=not args.ignore_limits)
     d = result.as_dict()

@@ -2,7 +2,8 @@
 
 The error reported is an unknown key if there is one (it often causes the others), else
 the first. Unknown keys get the closest valid name; values are shown as the user wrote them,
-cut to 60 characters; an override that touches the key is named ("(--set NAME=VALUE)").
+cut to 60 characters; an override that touches the key is named as it was given ("(--set
+NAME=VALUE)", or the Python call: config.overrides.Given).
 """
 
 from __future__ import annotations
@@ -138,13 +139,14 @@ def error_loc_and_text(err: ValidationError, root) -> tuple[tuple, str]:
 
 
 def format_error(err: ValidationError, source: str, root, overrides=()) -> str:
-    """The error of a pydantic ValidationError as one line, naming the --set it came from.
+    """The error of a pydantic ValidationError as one line, naming the override it came from.
 
-    overrides: (key path, item) pairs; the items shown are cut to 80 characters."""
+    overrides: (key path, how the override is named: "--set m4=800", or the Python call
+    that gave it; config.overrides.Given) pairs."""
     loc, text = error_loc_and_text(err, root)
-    hits = [item for path, item in overrides
+    hits = [label for path, label in overrides
             if tuple(path[:len(loc)]) == tuple(loc) or tuple(loc[:len(path)]) == tuple(path)]
-    tag = " (" + ", ".join(f"--set {show_item(h)}" for h in hits) + ")" if hits else ""
+    tag = " (" + ", ".join(hits) + ")" if hits else ""
     where = key_path(loc)
     return f"{source}{tag}: {where + ': ' if where else ''}{text}"
 

@@ -55,36 +55,44 @@ class Mission:
 
     # ------------------------------------------------------------ construction
     @classmethod
-    def from_yaml(cls, path, overrides=None) -> "Mission":
-        """Read a mission file; overrides: {name: value} or ["name=value", ...] as in --set."""
+    def from_yaml(cls, path, overrides=None, *, given: config.Given | None = None) -> "Mission":
+        """Read a mission file; overrides: {name: value} or ["name=value", ...] as in --set.
+
+        given: how an error names an override: by default as this call
+        (``Mission.from_yaml(..., overrides={'m4': -1})``); config.CLI: as the command
+        line's ``--set m4=-1`` (the command-line tools)."""
         source = str(path)
         doc = config.document(path)
-        return cls._from_document(doc, source, overrides)
+        return cls._from_document(doc, source, overrides, given or config.Given("Mission.from_yaml(..., overrides={})"))
 
     @classmethod
-    def from_dict(cls, d: dict, source: str = "<dict>", overrides=None) -> "Mission":
-        """A mission from a mapping with the mission file's sections (missing keys: defaults)."""
+    def from_dict(cls, d: dict, source: str = "<dict>", overrides=None, *,
+                  given: config.Given | None = None) -> "Mission":
+        """A mission from a mapping with the mission file's sections (missing keys: defaults);
+        overrides and given as in from_yaml."""
         if not isinstance(d, dict):
             raise ConfigError(f"{source}: expected a mapping with the sections {', '.join(config.TOP_KEYS)}, "
                               f"got {type(d).__name__}")
-        return cls._from_document(d, source, overrides)
+        return cls._from_document(d, source, overrides, given or config.Given("Mission.from_dict(..., overrides={})"))
 
     @classmethod
-    def _from_document(cls, doc: dict, source: str, overrides) -> "Mission":
+    def _from_document(cls, doc: dict, source: str, overrides, given: config.Given) -> "Mission":
         if overrides is None:
             overrides = {}
         if isinstance(overrides, dict):
-            doc2, touched = config.apply_values(doc, overrides, source)
+            doc2, touched = config.apply_values(doc, overrides, source, given)
         elif isinstance(overrides, (list, tuple)):
-            doc2, touched = config.apply_overrides(doc, list(overrides), source)
+            doc2, touched = config.apply_overrides(doc, list(overrides), source, given)
         else:
             raise ConfigError(f"{source}: overrides: expected a mapping {{name: value}} or a list of "
                               f"'name=value', got {type(overrides).__name__}")
         return cls(config.parse(doc2, source, touched), source, doc2)
 
-    def with_overrides(self, overrides) -> "Mission":
-        """A new, validated mission with overrides ({name: value} or ["name=value"]) applied."""
-        return self._from_document(self._document, self.source, overrides)
+    def with_overrides(self, overrides, *, given: config.Given | None = None) -> "Mission":
+        """A new, validated mission with overrides ({name: value} or ["name=value"]) applied;
+        an error names an override as this call (``with_overrides({'m4': -1})``), or as
+        `given` says (config.CLI: ``--set m4=-1``)."""
+        return self._from_document(self._document, self.source, overrides, given or config.Given("with_overrides({})"))
 
     def to_dict(self) -> dict:
         """The resolved mission (every key, defaults filled in), in the file's units."""

@@ -301,13 +301,22 @@ class CsvWriter:
             self.path.unlink(missing_ok=True)
 
 
+#: the Parquet schema-metadata key pandas (>= 2.1) reads into ``DataFrame.attrs``
+PANDAS_ATTRS = "PANDAS_ATTRS"
+
+
 def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None) -> Path:
-    """The series as Parquet (pyarrow), each column's unit in its field metadata."""
+    """The series as Parquet (pyarrow), each column's unit in its field metadata and all of
+    them in ``attrs["units"]`` of the DataFrame that ``pandas.read_parquet`` returns (the
+    schema's PANDAS_ATTRS entry, which pandas writes and reads for ``df.attrs``);
+    ``metadata``: more schema entries (JSON), e.g. ``{"twinlift": {...}}``."""
     import pyarrow as pa
     import pyarrow.parquet as pq
     units = column_units()
     fields = [pa.field(n, pa.float64(), metadata={"unit": units[n]}) for n in columns()]
-    schema = pa.schema(fields, metadata={k: json.dumps(v) for k, v in (metadata or {}).items()})
+    meta = {k: json.dumps(v) for k, v in (metadata or {}).items()}
+    meta[PANDAS_ATTRS] = json.dumps({"units": {n: units[n] for n in columns()}})
+    schema = pa.schema(fields, metadata=meta)
     cols = np.asfortranarray(data)  # each column contiguous: pyarrow takes it without a strided copy
     table = pa.Table.from_arrays([pa.array(cols[:, k]) for k in range(cols.shape[1])], schema=schema)
     try:
