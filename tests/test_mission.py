@@ -53,7 +53,7 @@ def test_with_overrides_is_validated_and_new(paper_mission):
     assert paper_mission.parameters["m4"] == pytest.approx(734.59)  # the original is unchanged
     with pytest.raises(ConfigError) as err:
         paper_mission.with_overrides({"mission.integrator": "euler"})
-    assert str(err.value) == ("examples/paper_mission.yaml (--set mission.integrator='euler'): "
+    assert str(err.value) == ("examples/paper_mission.yaml (with_overrides({'mission.integrator': 'euler'})): "
                               "mission.integrator: expected one of 'paper' or 'rk4', got 'euler'").replace(
         "examples/paper_mission.yaml", str(EX / "paper_mission.yaml"))
     with pytest.raises(ConfigError, match="unknown name 'm5'"):
