@@ -324,6 +324,24 @@ def _monomial(values, exps, cache):
     return m
 
 
+def _evaluate_terms(terms, kin: Kinematics, theta0, A1, B1, rd: RotorData):
+    """The entries of an expansion (:func:`_flap_terms`, :func:`_moment_terms`) at the motion,
+    controls and rotor constants given: sums of products of cached monomials."""
+    state = (kin.mux, kin.muy, kin.pb, kin.qb, theta0, A1, B1)
+    const = tuple(getattr(rd, f) for f in _FLAP_CONST)
+    s_cache, c_cache = {(0,) * len(state): 1.0}, {(0,) * len(const): 1.0}
+    vals = []
+    for entry in terms:
+        total = 0.0
+        for s_exp, c_terms in entry:
+            coef = 0.0
+            for c_exp, c in c_terms:
+                coef = coef + c * _monomial(const, c_exp, c_cache)
+            total = total + coef * _monomial(state, s_exp, s_cache)
+        vals.append(total)
+    return vals
+
+
 def flapping_system(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = N_AZIMUTH) -> FlapSystem:
     """Quasi-steady flapping equations and thrust bracket (TM-84281 harmonic balance,
     ``uh60-model.md`` 2.2): :func:`flapping_quadrature` in closed form.
@@ -337,18 +355,7 @@ def flapping_system(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = 
     The coefficients depend on the rotor constants only: in a compiled step they are the same
     for every step of a run (``twinlift.flight.simulate`` computes them once). Same values as the
     quadrature to rounding (``tests/test_aero_uh60.py``)."""
-    state = (kin.mux, kin.muy, kin.pb, kin.qb, theta0, A1, B1)
-    const = tuple(getattr(rd, f) for f in _FLAP_CONST)
-    s_cache, c_cache = {(0,) * len(state): 1.0}, {(0,) * len(const): 1.0}
-    vals = []
-    for entry in _flap_terms(n_az):
-        total = 0.0
-        for s_exp, c_terms in entry:
-            coef = 0.0
-            for c_exp, c in c_terms:
-                coef = coef + c * _monomial(const, c_exp, c_cache)
-            total = total + coef * _monomial(state, s_exp, s_cache)
-        vals.append(total)
+    vals = _evaluate_terms(_flap_terms(n_az), kin, theta0, A1, B1, rd)
     K = [vals[0:3], vals[3:6], vals[6:9]]
     return _flap_system(K, vals[9:12], vals[12:15], vals[15], vals[16], vals[17:20])
 
@@ -379,6 +386,86 @@ def thrust_coefficient_affine(fs: FlapSystem, a_c, a_l, rd: RotorData):
     c0 = fs.t0 + sum(fs.ta[j] * a_c[j] for j in range(3))
     c1 = fs.tl + sum(fs.ta[j] * a_l[j] for j in range(3))
     return k * c0, k * c1
+
+
+class MomentSystem(NamedTuple):
+    """First moments of the blade lift about the rotor centre, ``m = <int_eps^1 x l (sin psi,
+    cos psi) dx>`` (``l`` as in the module docstring, ``<.>`` the azimuth mean), as an affine
+    function of the inflow, the hub rates and the flapping:
+    ``m = m0 + ml lambda + mr (pb - pb0, qb - qb0) + ma a``.
+    Each field is a pair (sin row, cos row): ``m0``, ``ml`` numbers, ``mr`` and ``ma`` tuples of 2
+    and 3 (``d/d(pb, qb)`` and ``d/d(a0, a1, b1)``); ``m0`` holds the controls, twist and the rates
+    of the kinematics given."""
+
+    m0: tuple
+    ml: tuple
+    mr: tuple
+    ma: tuple
+
+    def at(self, a, lam):
+        """``m`` (sin, cos) at flapping ``a`` and inflow ``lam`` (the rates of ``m0``)."""
+        return tuple(self.m0[i] + self.ml[i] * lam + sum(self.ma[i][j] * a[j] for j in range(3)) for i in range(2))
+
+
+def moment_quadrature(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = N_AZIMUTH,
+                      _polynomial: bool = False) -> MomentSystem:
+    """The lift's first moments of :class:`MomentSystem` by exact quadrature (the definition;
+    :func:`moment_system` evaluates the same sums in closed form). The integrands are of degree
+    <= 4 in ``x`` and of trigonometric degree <= 4 in ``psi``, so the rules of
+    :func:`flapping_quadrature` are exact. They are the aerodynamic roll and pitch moments of
+    the disk loading about the hub centre: ``C_L = -(a sigma/2) m[0]``, ``C_M = -(a sigma/2) m[1]``
+    (blade at ``x R (-cos psi, sin psi, 0)`` in shaft axes, lift along ``-z_H``), the forcing
+    of Pitt-Peters' first-harmonic inflow (``twinlift.aero.uh60.main_rotor_dynamics``)."""
+    eps, k1 = rd.eps, rd.k1
+    nodes = _radial_nodes(eps)
+    m0 = [0.0, 0.0]
+    ml = [0.0, 0.0]
+    mr = [[0.0, 0.0], [0.0, 0.0]]
+    ma = [[0.0] * 3, [0.0] * 3]
+    for c, s in _azimuth_nodes(n_az):
+        basis = _flap_basis(c, s)
+        m_r = kin.mux * c - kin.muy * s
+        rate = kin.pb * s + kin.qb * c
+        mom_c = mom_l = mom_p = mom_q = 0.0
+        mom_j = [0.0] * 3
+        for x, w in nodes:
+            ut = x + kin.mux * s + kin.muy * c
+            th = theta0 + rd.twist * x - A1 * c - B1 * s
+            mom_c = mom_c + w * x * (th * ut * ut + x * rate * ut)
+            mom_l = mom_l + w * x * ut
+            mom_p = mom_p + w * x * x * s * ut
+            mom_q = mom_q + w * x * x * c * ut
+            for j, (b, bp, _) in enumerate(basis):
+                up = -(x - eps) * bp - b * m_r
+                mom_j[j] = mom_j[j] + w * x * (-k1 * b * ut * ut + up * ut)
+        for i, h in enumerate((s / n_az, c / n_az)):
+            m0[i] = m0[i] + h * mom_c
+            ml[i] = ml[i] + h * mom_l
+            mr[i][0] = mr[i][0] + h * mom_p
+            mr[i][1] = mr[i][1] + h * mom_q
+            for j in range(3):
+                ma[i][j] = ma[i][j] + h * mom_j[j]
+    if _polynomial:
+        return m0 + ml + mr[0] + mr[1] + ma[0] + ma[1]
+    return MomentSystem(tuple(m0), tuple(ml), (tuple(mr[0]), tuple(mr[1])), (tuple(ma[0]), tuple(ma[1])))
+
+
+@functools.lru_cache(maxsize=None)
+def _moment_terms(n_az: int):
+    """:func:`moment_quadrature` expanded as polynomials (as :func:`_flap_terms`)."""
+    v = dict(zip(_FLAP_VARS, _Poly.variables(len(_FLAP_VARS))))
+    kin = Kinematics(v["mux"], v["muy"], 0.0, v["pb"], v["qb"])
+    rd = RotorData(*[v.get(f, 0.0) for f in RotorData._fields])
+    raw = moment_quadrature(kin, v["theta0"], v["A1"], v["B1"], rd, n_az, _polynomial=True)
+    return tuple(v["mux"]._of(p).split(len(_FLAP_STATE)) for p in raw)
+
+
+def moment_system(kin: Kinematics, theta0, A1, B1, rd: RotorData, n_az: int = N_AZIMUTH) -> MomentSystem:
+    """:func:`moment_quadrature` in closed form (the expansion of :func:`flapping_system`): the
+    same values to rounding (``tests/test_aero_uh60.py``), about 100 operations with numbers
+    for the rotor constants."""
+    v = _evaluate_terms(_moment_terms(n_az), kin, theta0, A1, B1, rd)
+    return MomentSystem((v[0], v[1]), (v[2], v[3]), ((v[4], v[5]), (v[6], v[7])), (tuple(v[8:11]), tuple(v[11:14])))
 
 
 def solve_inflow(ct0, ct1, kin: Kinematics, eps_inflow, n_iter: int = N_NEWTON, extra=None):
