@@ -590,7 +590,7 @@ def test_issue17_options_off_by_default_and_bit_for_bit():
     (the twin-lift system's compiled functions take them as symbols)."""
     for key, value in {"mr_tip_loss": 1.0, "mr_kappa": 1.0, "tr_tip_loss": 1.0, "tr_kappa": 1.0,
                        "tr_coning_deg_per_lb": 0.0, "tr_blockage": 1.0, "tail_wake_model": 0.0,
-                       "mr_inflow_gradient": 0.0, "hs_surface_tables": 0.0}.items():
+                       "mr_inflow_gradient": 0.0, "hs_surface_tables": 0.0, "mr_inflow_moments": 0.0}.items():
         assert P[key] == value, key
     for vb, om, u, wind in _cases(12, 21):
         z_ref, w_ref = _former_model(vb, om, u, P, RHO, wind)
@@ -781,17 +781,32 @@ def test_kappa_in_the_power_only_adds_kappa_minus_one_times_T_vi():
     assert float(dk["mr_N_ftlb"]) - float(d0["mr_N_ftlb"]) > 0
 
 
-def test_hover_figure_of_merit():
-    """Hover power against momentum theory: ideal induced power T sqrt(T/(2 rho A)) over the shaft power;
-    0.74 for the ideal uniform-inflow rotor, lower by about (kappa - 1) P_i / P with kappa."""
+def test_hover_power_against_momentum_theory_and_the_figure_of_merit_range():
+    """Hover at 16,400 lb, sea level: the main rotor's shaft power against modified momentum theory
+    (Johnson, Helicopter Theory, 1980, 2.2 and 2.6; Leishman, Principles of Helicopter
+    Aerodynamics, 2nd ed., 2006, ch. 2), P = kappa T sqrt(T/(2 rho A)) + rho A (Omega R)^3 sigma
+    delta/8, with the constants written here from the sources (TM-85890 Table 1: R = 26.83 ft,
+    Omega = 27.0 rad/s, 4 blades of 1.73 ft chord, a = 5.73 /rad; TM-84281 p. 20: delta = 0.009 +
+    0.3 (6 C_T/(a sigma))^2), within 0.2 % with kappa 1 and 1.15 (the model's small-angle blade
+    element with uniform inflow is that formula to the hinge offset's eps^4 in the profile
+    term). The figure of merit T sqrt(T/(2 rho A))/P lies in the 0.7-0.8 that Leishman (2006,
+    ch. 2) gives for modern rotors with kappa = 1 and falls below it with kappa = 1.15."""
     from twinlift.flight.trim_single import trim_single
-    area = math.pi * P["mr_radius"] ** 2
-    fm = {}
-    for k in (1.0, 1.15):
-        r = trim_single(0.0, uh60.load_params({"mr_kappa": k}))
-        fm[k] = r.thrust_lb * math.sqrt(r.thrust_lb / (2 * RHO * area)) / fr.HP / r.power_hp_mr
-    assert fm[1.0] == pytest.approx(0.741, abs=0.005)
-    assert fm[1.15] == pytest.approx(0.667, abs=0.01)
+    R, omega, blades, chord, a, rho = 26.83, 27.0, 4, 1.73, 5.73, 0.002377
+    area, sigma = math.pi * R**2, blades * chord / (math.pi * R)
+    for kappa in (1.0, 1.15):
+        r = trim_single(0.0, uh60.load_params({"mr_kappa": kappa}))
+        T = r.thrust_lb
+        ct = T / (rho * area * (omega * R) ** 2)
+        delta = 0.009 + 0.3 * (6 * ct / (a * sigma)) ** 2
+        p_ideal = T * math.sqrt(T / (2 * rho * area))
+        p_ref = kappa * p_ideal + rho * area * (omega * R) ** 3 * sigma * delta / 8
+        assert r.power_hp_mr * fr.HP == pytest.approx(p_ref, rel=0.002)
+        fm = p_ideal / (r.power_hp_mr * fr.HP)
+        if kappa == 1.0:
+            assert 0.70 < fm < 0.80
+        else:
+            assert fm < 0.70
 
 
 def _wake(mux, lam, a1_deg, P_=P):
@@ -887,15 +902,20 @@ def test_options_with_symbolic_parameters_and_in_a_trim():
 
 
 @pytest.mark.parametrize("ov", [{}, {"mr_kappa": 1.15}, {"mr_tip_loss": 0.95, "mr_kappa": 1.15, "mr_delta3_deg": 10.0}])
-def test_dynamic_rotor_at_rest_is_the_steady_inflow_gradient(ov):
+def test_dynamic_rotor_at_rest_is_the_quasi_steady_pitt_peters_steady_state(ov):
     """Two formulations of the same steady state: uh60.main_rotor_dynamics (Pitt-Peters and
-    tip-path-plane states, the harmonics as states, the flapping solved row by row) at the
-    states of uh60.rotor_dynamic_state has every derivative zero and the rotor state and wrench
-    of the quasi-steady rotor with mr_inflow_gradient = 1 (harmonics from g(lambda), flapping
-    and Glauert's law solved together), with tip loss, kappa and pitch-flap coupling. (This
-    found that the steady option scaled the harmonics by 1/B on the tip-loss rotor.)"""
+    tip-path-plane states, the harmonics as states, the flapping solved row by row, the moment
+    forcing from the flapping states) at the states of uh60.rotor_dynamic_state has every
+    derivative zero and the rotor state and wrench of the quasi-steady rotor with the steady
+    inflow gradient and the moment forcing (uh60.DYNAMIC_STEADY_OPTIONS: harmonics, flapping and
+    the uniform row solved together; its wrench re-solves the harmonics from z), with tip loss,
+    kappa and pitch-flap coupling. The moment forcing changes that steady state: the thrust-only
+    one (mr_inflow_moments = 0) differs. (This found that the steady option scaled the harmonics
+    by 1/B on the tip-loss rotor.)"""
     P = uh60.load_params(ov)
-    Pg = {**P, "mr_inflow_gradient": 1.0}
+    Pg = uh60.dynamic_steady_params(P)
+    assert Pg["mr_inflow_gradient"] == Pg["mr_inflow_moments"] == 1.0
+    moved = 0.0
     for vb, om, u, wind in _cases(8, 31):
         r0 = uh60.rotor_dynamic_state(vb, om, u, P, RHO, wind)
         r_dot, z = uh60.main_rotor_dynamics(vb, om, u, r0, P, RHO, wind)
@@ -905,3 +925,184 @@ def test_dynamic_rotor_at_rest_is_the_steady_inflow_gradient(ov):
         w = ca.vertcat(*uh60.wrench(vb, om, u, z, P, RHO, wind, harmonics=(r0[1], r0[2])))
         wq = ca.vertcat(*uh60.wrench(vb, om, u, zq, Pg, RHO, wind))
         np.testing.assert_allclose(np.array(ca.DM(w)).ravel(), np.array(ca.DM(wq)).ravel(), rtol=1e-10, atol=1e-7)
+        zt = uh60.rotor_state(vb, om, u, {**Pg, "mr_inflow_moments": 0.0}, RHO, wind)
+        moved = max(moved, float(np.abs(np.array(ca.DM(zt - zq))[1:3]).max()))
+    assert moved > 1e-3  # rad of flapping
+
+
+# ------------------------------------------- Pitt-Peters with its moment forcing (issue 30)
+def test_moment_closed_form_is_the_quadrature():
+    """rotor.moment_system (the lift's first moments expanded once into polynomials) against
+    rotor.moment_quadrature, and that quadrature against a 32-azimuth rule (exact at 8)."""
+    rng = np.random.default_rng(30)
+    for _ in range(20):
+        kin = rotor.Kinematics(*rng.uniform(-0.4, 0.4, 2), 0.0, *rng.uniform(-0.05, 0.05, 2))
+        u = rng.uniform(-0.3, 0.4, 3)
+        rd = _rd(eps=rng.uniform(0, 0.1), gam=rng.uniform(4, 10), K1=rng.uniform(-0.5, 0.5),
+                 p2=rng.uniform(1, 1.3), hs=rng.uniform(1, 1.1), wg=rng.uniform(0, 0.01), twist=rng.uniform(-0.4, 0))
+        flat = [np.array([float(v) for v in (*f.m0, *f.ml, *f.mr[0], *f.mr[1], *f.ma[0], *f.ma[1])])
+                for f in (rotor.moment_system(kin, *u, rd), rotor.moment_quadrature(kin, *u, rd),
+                          rotor.moment_quadrature(kin, *u, rd, n_az=32))]
+        assert np.allclose(flat[0], flat[1], rtol=1e-13, atol=1e-14)
+        assert np.allclose(flat[1], flat[2], rtol=1e-12, atol=1e-14)
+
+
+def _blade_element(kin, u, a, nu, rd, B=1.0, n_az=64, n_r=40):
+    """Independent numpy blade element with the induced inflow lambda_0 + x (lambda_1s sin psi +
+    lambda_1c cos psi) written out: (flap-equation harmonics (mean, cos, sin) at the flapping a,
+    C_T, C_L, C_M), the moments those of the lift about the hub centre (blade at x R (-cos psi,
+    sin psi, 0) in shaft axes, lift along -z_H: moment x R dL (-sin psi, -cos psi)), lift on
+    [eps, B]."""
+    eps = rd.eps
+    xg, wg = np.polynomial.legendre.leggauss(n_r)
+    x, w = eps + (B - eps) / 2 * (xg + 1), (B - eps) / 2 * wg
+    lam0, l1s, l1c = nu
+    res = np.zeros(3)
+    t = cl = cm = 0.0
+    for k in range(n_az):
+        psi = 2 * math.pi * k / n_az
+        c, s = math.cos(psi), math.sin(psi)
+        beta, bp, bpp = a[0] - a[1] * c - a[2] * s, a[1] * s - a[2] * c, a[1] * c + a[2] * s
+        ut = x + kin.mux * s + kin.muy * c
+        up = (kin.muz - lam0 - x * (l1s * s + l1c * c) + x * (kin.pb * s + kin.qb * c) - (x - eps) * bp
+              - beta * (kin.mux * c - kin.muy * s))
+        th = u[0] + rd.twist * x - u[1] * c - u[2] * s - rd.k1 * beta
+        lift = th * ut * ut + up * ut
+        r = (bpp + rd.p2 * beta - rd.lock / 2 * np.sum(w * (x - eps) * lift)
+             - 2 * rd.hs * (kin.pb * c - kin.qb * s) + rd.w_g)
+        res += np.array([1.0, c, s]) * r / n_az
+        t += np.sum(w * lift) / n_az
+        cl -= np.sum(w * x * lift) * s / n_az
+        cm -= np.sum(w * x * lift) * c / n_az
+    k_e = rd.lift_slope * rd.sigma / 2
+    return res, k_e * t, k_e * cl, k_e * cm
+
+
+def _quasi_steady_flapping(kin, u, nu, rd):
+    """The flapping that zeroes _blade_element's flap harmonics (they are affine in a)."""
+    r0 = _blade_element(kin, u, np.zeros(3), nu, rd)[0]
+    J = np.column_stack([_blade_element(kin, u, e, nu, rd)[0] - r0 for e in np.eye(3)])
+    return np.linalg.solve(J, -r0)
+
+
+def _pitt_peters_wind_axes(kin, nu, forcing, omega):
+    """dnu/dt of Pitt-Peters written in wind axes (Pitt & Peters, Vertica 5, 1981; Peters &
+    HaQuang, JAHS 33(4), 1988; the form of J-GenHel's GenHel.jl): M dnu_w/dt / Omega + V L_w^-1
+    nu_w = F_w, L_w = [[1/2, 0, -(15 pi/64) X], [0, 2 (1 + X^2), 0], [(15 pi/64) X, 0, 2 (1 - X^2)]],
+    X = tan(chi/2), chi = atan2(mu, |lambda|), V = diag(V_T, V_m, V_m), the harmonics and the
+    moment forcing turned by the sideslip beta_w = atan2(mu_y, mu_x) (psi_w = psi + beta_w), M =
+    diag(128/(75 pi), 16/(45 pi), 16/(45 pi)), and turned back."""
+    mu = math.hypot(kin.mux, kin.muy)
+    bw = math.atan2(kin.muy, kin.mux) if mu > 0 else 0.0
+    rot = np.array([[math.cos(bw), math.sin(bw)], [-math.sin(bw), math.cos(bw)]])
+    lam0 = nu[0]
+    lam = kin.muz - lam0
+    v_t = math.hypot(mu, lam)
+    lam_t = lam0 - kin.muz
+    v_m = (mu * mu + lam_t * (lam_t + lam0)) / v_t
+    X = math.tan(math.atan2(mu, abs(lam)) / 2)
+    c = 15 * math.pi / 64
+    Lw = np.array([[0.5, 0.0, -c * X], [0.0, 2 * (1 + X * X), 0.0], [c * X, 0.0, 2 * (1 - X * X)]])
+    nu_w = np.r_[lam0, rot @ nu[1:]]
+    f_w = np.r_[forcing[0], rot @ forcing[1:]]
+    M = np.diag([128 / (75 * math.pi), 16 / (45 * math.pi), 16 / (45 * math.pi)])
+    dw = omega * np.linalg.solve(M, f_w - np.diag([v_t, v_m, v_m]) @ np.linalg.solve(Lw, nu_w))
+    return np.r_[dw[0], rot.T @ dw[1:]]
+
+
+def test_pitt_peters_with_moment_forcing_against_an_independent_wind_axis_formulation():
+    """uh60.main_rotor_dynamics against a second formulation written here: the numpy blade element
+    for C_T, C_L, C_M (about the hub centre) and the quasi-steady flapping, Pitt-Peters in wind axes
+    with the forcing (C_T, -C_L, -C_M) (_pitt_peters_wind_axes), and the tip-path-plane lag with
+    tau_f = 2/(D Omega), D = (gamma/2) int_eps^1 x (x - eps)^2 dx, at random flight states,
+    inflow and flapping states (hover to 150 ft/s, sideslip, hub rates). A sign error of a moment,
+    a wrong L13/L31, M22, V_m or a rotation the wrong way fails it."""
+    rd = main_rotor.data(P, RHO)
+    eps = rd.eps
+    xg, wg = np.polynomial.legendre.leggauss(20)
+    D = rd.lock / 2 * np.sum((1 - eps) / 2 * wg * (eps + (1 - eps) / 2 * (xg + 1)) * ((1 - eps) / 2 * (xg + 1)) ** 2)
+    tau_f = 2 / (D * rd.omega)
+    rng = np.random.default_rng(300)
+    for k in range(8):
+        vb = [0.0, 0.0, 0.0] if k == 0 else list(rng.normal(size=3) * rng.choice([5.0, 40.0, 150.0]))
+        om = [0.0, 0.0, 0.0] if k == 0 else list(rng.normal(size=3) * 0.08)
+        u = np.radians(rng.uniform([14, -5, -5, 5], [26, 5, 10, 25]))
+        r = np.r_[rng.uniform(0.03, 0.07), rng.uniform(-0.02, 0.02, 2), np.radians(rng.uniform(-4, 4, 2))]
+        r_dot, z = uh60.main_rotor_dynamics(vb, om, u, list(r), P, RHO)
+        r_dot = np.array(ca.DM(r_dot)).ravel()
+        kin = rotor.Kinematics(*(float(v) for v in main_rotor.kinematics(vb, om, P)))
+        a_qs = _quasi_steady_flapping(kin, u, r[:3], rd)
+        # coning quasi-steady with the tip-path plane of the states: the mean row zero (affine in a0)
+        m0, m1 = (_blade_element(kin, u, np.r_[c0, r[3:]], r[:3], rd)[0][0] for c0 in (0.0, 1.0))
+        a = np.r_[-m0 / (m1 - m0), r[3:]]
+        _, ct, cl, cm = _blade_element(kin, u, a, r[:3], rd)
+        nu_dot = _pitt_peters_wind_axes(kin, r[:3], np.array([ct, -cl, -cm]), rd.omega)
+        np.testing.assert_allclose(r_dot[:3], nu_dot, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(r_dot[3:], (a_qs[1:] - r[3:]) / tau_f, rtol=1e-9, atol=1e-9)
+        assert float(np.array(ca.DM(z))[0, 0]) == pytest.approx(a[0], abs=1e-12)
+
+
+@pytest.mark.parametrize("axis", ["roll", "pitch"])
+def test_a_roll_or_pitch_moment_drives_the_inflow_harmonic_that_opposes_it(axis):
+    """Hover, tip-path plane held level, no cyclic inflow: a longitudinal cyclic B1 > 0 lowers the
+    pitch on the right (psi = 90 deg), so the disk loading rolls it right-wing-down (C_L > 0,
+    numpy blade element); a lateral cyclic A1 > 0 raises the pitch at the nose (C_M > 0). The
+    dynamic inflow answers with lambda_1s (lambda_1c) falling: more downwash on the left (at the
+    nose), where the lift was raised. With the flapping held, the harmonic that balances the first-
+    harmonic row (found from uh60.main_rotor_dynamics) gives, by the same blade element, an induced
+    moment that opposes the first and is smaller than it, and it is momentum theory's first
+    harmonic in hover, lambda_1 = -C/lambda_0 (L = diag(1/2, 2, 2), V_m = 2 lambda_0)."""
+    rd = main_rotor.data(P, RHO)
+    lam0 = 0.054
+    i = 1 if axis == "roll" else 2
+    u = np.radians([20.0, 2.0, 0.0, 15.0]) if axis == "pitch" else np.radians([20.0, 0.0, 2.0, 15.0])
+    kin = rotor.Kinematics(0.0, 0.0, 0.0, 0.0, 0.0)
+    r = [lam0, 0.0, 0.0, 0.0, 0.0]
+    _, _, cl, cm = _blade_element(kin, u, np.zeros(3), [lam0, 0.0, 0.0], rd)
+    c0, other = (cl, cm) if axis == "roll" else (cm, cl)
+    assert c0 > 1e-5 and abs(other) < 1e-12 * abs(c0) + 1e-15
+    d0 = float(np.array(ca.DM(uh60.main_rotor_dynamics([0, 0, 0], [0, 0, 0], u, r, P, RHO)[0]))[i, 0])
+    assert d0 < 0
+    r1 = list(r)
+    r1[i] = 1e-3
+    d1 = float(np.array(ca.DM(uh60.main_rotor_dynamics([0, 0, 0], [0, 0, 0], u, r1, P, RHO)[0]))[i, 0])
+    lam1 = -d0 * 1e-3 / (d1 - d0)  # the row is affine in the harmonic with the flapping held
+    assert lam1 < 0
+    nu = [lam0, lam1, 0.0] if axis == "roll" else [lam0, 0.0, lam1]
+    _, _, cl1, cm1 = _blade_element(kin, u, np.zeros(3), nu, rd)
+    c1 = cl1 if axis == "roll" else cm1
+    assert -c0 < c1 - c0 < 0  # opposes, does not reverse
+    assert lam1 == pytest.approx(-c1 / lam0, rel=1e-9)
+
+
+def test_steady_pitt_peters_with_moments_converges_over_the_envelope():
+    """The quasi-steady rotor's steady state with the moment forcing (uh60._full_steady_inflow:
+    uh60.N_PP_NEWTON Newton steps from the thrust-only state) is at rest in the dynamic rotor's
+    equations over 0-160 kt, +-20 ft/s vertical speed, +-30 deg sideslip, collective 13-29 deg,
+    cyclic +-5 deg and hub rates: to 1e-11 where the first harmonics' mass-flow parameter V_m =
+    (mu^2 + lambda_t (lambda_t + lambda_0))/V_T is positive, to 1e-8 in the windmill-brake state
+    (steep descent at low collective, the total inflow lambda_t up through the disk, V_m < 0: outside
+    momentum theory), which the grid reaches at 20 ft/s of descent and 13 deg."""
+    worst = {True: 0.0, False: 0.0}
+    for v_kt in (0.0, 1.0, 10.0, 40.0, 80.0, 160.0):
+        for w in (-20.0, 0.0, 20.0):
+            for beta in (0.0, 30.0):
+                for th0, cyc in ((13.0, -5.0), (21.0, 0.0), (29.0, 5.0)):
+                    vb = [v_kt * fr.KT * math.cos(beta * DEG), v_kt * fr.KT * math.sin(beta * DEG), w]
+                    om, u = [0.05, -0.05, 0.1], np.radians([th0, cyc, -cyc, 15.0])
+                    r0 = np.array(ca.DM(uh60.rotor_dynamic_state(vb, om, u, P, RHO))).ravel()
+                    r_dot = np.array(ca.DM(uh60.main_rotor_dynamics(vb, om, u, list(r0), P, RHO)[0])).ravel()
+                    kin = main_rotor.kinematics(vb, om, P)
+                    mu2, lam_t = float(kin.mux) ** 2 + float(kin.muy) ** 2, r0[0] - float(kin.muz)
+                    normal = mu2 + lam_t * (lam_t + r0[0]) > 0
+                    worst[normal] = max(worst[normal], np.abs(r_dot).max())
+    assert worst[True] < 1e-11
+    assert 0 < worst[False] < 1e-8
+
+
+def test_inflow_moments_need_the_gradient():
+    from twinlift.errors import ConfigError
+    with pytest.raises(ConfigError, match="mr_inflow_moments: 1 needs mr_inflow_gradient: 1"):
+        uh60.load_params({"mr_inflow_moments": 1.0})
+    Pm = uh60.load_params({"mr_inflow_moments": 1.0, "mr_inflow_gradient": 1.0})
+    assert Pm["mr_inflow_moments"] == 1.0

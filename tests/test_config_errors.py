@@ -44,6 +44,13 @@ CASES = [
      f"{F} (--set mission.plant_flapping=physical): mission.plant_flapping: expected the default 'lagged' with "
      "system.rotor_model: dynamic (that plant's flapping is a state; the key chooses the quasi-steady plant's, "
      "Eq. 41 or 39), got 'physical'"),
+    ("moments-without-gradient", "system:\n  aero:\n    uh60: {mr_inflow_moments: 1}\n", [],
+     f"{F}: system.aero.uh60.mr_inflow_moments: 1 needs mr_inflow_gradient: 1 (the moment forcing is part of the "
+     "steady Pitt-Peters inflow that mr_inflow_gradient switches on; docs/uh60.md 11.7)"),
+    ("dynamic-rotor-without-moments", "system:\n  rotor_model: dynamic\n  aero:\n    uh60: {mr_inflow_moments: 0}\n",
+     [], f"{F}: system.aero.uh60.mr_inflow_moments: expected 1 or no entry with system.rotor_model: dynamic (its "
+     "Pitt-Peters inflow has the skew and the moment forcing, and its trim their steady state; docs/uh60.md 11.7), "
+     "got 0"),
     ("unknown-segment", SEG3.replace("{channel: xbar, start_s: 5, duration_s",
                                      "{channel: xbar, start_s: 5, duraton_s"), [],
      f"{F}: mission.segments[1].duraton_s: unknown key (did you mean 'duration_s'?); valid keys here: "

@@ -400,16 +400,17 @@ def dynamic():
     return m, op, {loop: linear.linearize(m, loop, op=op) for loop in ("bare", "outer")}
 
 
-def test_the_dynamic_rotor_linear_model_has_the_rotor_roots_of_the_formulas(dynamic):
+def test_the_dynamic_rotor_linear_model_has_the_rotor_roots_of_an_independent_hover_model(dynamic):
     """system.rotor_model: dynamic adds each main rotor's five states to the continuous model,
-    at rest at the trim (the plant's derivatives vanish there). At hover the rotor block of A
-    (body motion frozen) has the formulas' roots with each helicopter's trim inflow lambda_0
-    (docs/uh60.md 11.7): the tip-path plane -1/tau_f twice, tau_f = 2/(D Omega); the cyclic
-    inflow -Omega lambda_0/M22 twice; the uniform inflow -Omega (4 lambda_0 + a sigma/4)/M11
-    (dC_T/dlambda = -a sigma/4 of the blade element) within 1 %."""
+    at rest at the trim (the plant's derivatives vanish there). At the paper's loaded hover the
+    rotor block of A (body motion frozen) of each helicopter has, within 1 %, the roots of
+    tests/hover_rotor_model.py (hand-derived from the sources, not from twinlift: Lock number,
+    flap frequency, Pitt-Peters' three states with the moment forcing) at momentum theory's
+    lambda_0 for its thrust 16,400 + 12,300 lb: the flapping-inflow pair -7.1 +/- 0.3j /s (the
+    thrust-only forcing had -12.2 /s), the inflow-flapping pair -29.0 /s and the uniform inflow
+    -20.0 /s."""
+    import hover_rotor_model as HR
     from twinlift import linear, signals
-    from twinlift.model import system
-    from twinlift.aero import uh60
     m, op, lins = dynamic
     nx, nr = signals.NX, signals.NR
     assert lins["bare"].state_names[-nr:] == signals.ROTOR_STATES and lins["bare"].n_states == 40 + nr
@@ -418,26 +419,33 @@ def test_the_dynamic_rotor_linear_model_has_the_rotor_roots_of_the_formulas(dyna
     xd = np.array(plant(np.r_[op.x0, op.r0], op.u0)[0]).ravel()
     assert np.abs(xd[nx - 24:]).max() < 1e-8  # velocities' and rotor states' derivatives
     A = lins["bare"].A_full[nx:nx + nr, nx:nx + nr]
-    P = system.aero_tables(op.a)[0]
-    omega, tau = P["mr_omega"], float(uh60.flapping_time_constant(P, op.rho))
-    rd = uh60.main_rotor.data(P, op.rho)
-    a_sigma = rd.lift_slope * rd.sigma
+    lam0, Ah = HR.first_order(HR.WEIGHT + HR.CABLE_FORCE)
+    ref = HR.roots(Ah)
     for h in (0, 1):
         k = slice(5 * h, 5 * h + 5)
-        lam0 = op.r0[5 * h]
+        assert op.r0[5 * h] == pytest.approx(lam0, rel=0.01)
         roots = np.sort_complex(np.linalg.eigvals(A[k, k]))
-        lag = np.r_[-1 / tau, -1 / tau, -omega * lam0 / uh60.PP_M22, -omega * lam0 / uh60.PP_M22]
-        uniform = -omega * (4 * lam0 + a_sigma / 4) / uh60.PP_M11
-        assert 0.06 < lam0 < 0.08  # the loaded hover's inflow (12,300 lb of cable force each)
-        np.testing.assert_allclose(np.sort_complex(roots[roots.real > -19.0]), np.sort_complex(lag), rtol=1e-9)
-        assert roots.real.min() == pytest.approx(uniform, rel=0.01)
+        for g, r in zip(roots, ref):
+            assert abs(g - r) < 0.01 * abs(r), (roots, ref)
+
+
+def test_the_dynamic_rotors_slowest_flapping_mode_in_the_loaded_hover(dynamic):
+    """Issue 30's check (twinlift-modes examples/paper_mission.yaml --set
+    system.rotor_model=dynamic --loops bare): with the moment forcing the bare airframe's slowest
+    mode named for the rotor flapping lies between -8.5 and -4.5 /s (-5.8 /s, coupled with the
+    helicopters' roll; -10.5 /s with the thrust forcing only)."""
+    from twinlift import modes
+    _, _, lins = dynamic
+    flap = [md for md in modes.modes(lins["bare"]) if md.name.startswith("rotor flapping")]
+    slowest = max(flap, key=lambda md: md.eig.real)
+    assert -8.5 < slowest.eig.real < -4.5, slowest
 
 
 def test_the_dynamic_rotor_continuous_loop_has_the_steps_unstable_pitch_pair(dynamic):
     """Second formulation of the finding of docs/uh60.md 11.7: the continuous closed loop
     with the dynamic rotor has the unstable pairs the compiled step's linearization has
-    (+0.54 and +0.51 /s at 2.85 rad/s; tests/test_mission.py): here +0.52 and +0.50 /s at
-    2.88 rad/s, named as the helicopters' pitch with the rotor flapping; the quasi-steady
+    (+0.55 and +0.52 /s at 2.82 rad/s; tests/test_mission.py): here +0.53 and +0.51 /s at
+    2.85 rad/s, named as the helicopters' pitch with the rotor flapping; the quasi-steady
     plant's continuous loop has none (test_hover_mode_names)."""
     from twinlift.linear import modes
     _, _, lins = dynamic
@@ -449,15 +457,16 @@ def test_the_dynamic_rotor_continuous_loop_has_the_steps_unstable_pitch_pair(dyn
         assert md.name.startswith("helicopter pitch") and "with rotor flapping" in md.name
     assert {md.name.split()[2] for md in bad} == {"(in", "(opposed)"}
     fast = [md for md in ml if md.eig.real < -10]
-    assert all(md.name.startswith("rotor") for md in fast) and sum(md.multiplicity for md in fast) >= 6
+    assert all(md.name.startswith("rotor") for md in fast) and sum(md.multiplicity for md in fast) >= 4
 
 
 
 def test_a_faster_pitch_rate_loop_makes_the_paper_controller_fly_the_dynamic_rotor():
     """The remedy of docs/uh60.md 11.7 (examples/paper_mission_dynamic_rotor.yaml): Table 3's
     gains with the pitch attitudes' K_D at 20 /s instead of 4 /s. The continuous outer loop
-    against the dynamic rotor at hover then has no root above +0.005 /s; at 16 /s the pitch
-    pair is still unstable (measured +0.07 /s). The example's gains are Table 3's elsewhere."""
+    against the dynamic rotor (with its moment forcing) at hover then has no root above
+    +0.005 /s; at 18 /s the pitch pair is still unstable (measured +0.026 /s; +0.09 at 16 /s).
+    The example's gains are Table 3's elsewhere."""
     from twinlift import Mission, config, linear
     from twinlift.control import feedback
     example = EX / "paper_mission_dynamic_rotor.yaml"
@@ -465,16 +474,16 @@ def test_a_faster_pitch_rate_loop_makes_the_paper_controller_fly_the_dynamic_rot
     changed = [k for k in range(len(KD)) if KD[k] != feedback.TABLE3["K_D"][k]]
     assert changed == [9, 12] and KD[9] == KD[12] == 20.0  # theta1, theta2
     worst = {}
-    for kd in (16.0, 20.0):
+    for kd in (18.0, 20.0):
         gains = [kd if k in changed else v for k, v in enumerate(KD)]
         m = Mission.from_yaml(example, [f"mission.gains.K_D={gains}"])
         worst[kd] = float(np.max(linear.linearize(m, "outer").eigenvalues().real))
-    assert worst[20.0] < 0.005 and worst[16.0] > 0.03
+    assert worst[20.0] < 0.005 and worst[18.0] > 0.015
 
 
 def test_the_controller_holds_the_dynamic_rotors_forward_flight_trim():
     """Against the dynamic rotor the controller's design model is that plant's quasi-steady
-    limit (the steady inflow gradient, like its trim): at a 20-kt trim the law gives the
+    limit (the steady inflow gradient with the moment forcing, like its trim): at a 20-kt trim the law gives the
     trim's control back (the outer loop's linearization needs it), where the uniform-inflow
     design model of the mission's data would not."""
     from twinlift import Mission, linear

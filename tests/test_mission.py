@@ -332,13 +332,14 @@ def test_the_table4_model_flies_the_papers_mission_as_the_default_does(paper_run
 
 @pytest.mark.slow
 def test_the_dynamic_rotor_example_flies_the_papers_mission(paper_run):
-    """examples/paper_mission_dynamic_rotor.yaml: against the dynamic rotor, with the pitch
-    attitudes' K_D at 20 /s, the paper's mission holds the same claims as the quasi-steady
-    plant with Table 3's gains (14 of 15), with the figures of docs/uh60.md 11.7; with Table
-    3's gains it stops before the move's middle (test above and docs)."""
+    """examples/paper_mission_dynamic_rotor.yaml: against the dynamic rotor (Pitt-Peters with its
+    moment forcing), with the pitch attitudes' K_D at 20 /s, the paper's mission holds the same
+    claims as the quasi-steady plant with Table 3's gains (14 of 15), with the figures of
+    docs/uh60.md 11.7; with Table 3's gains it stops before the move's middle (test above and
+    docs)."""
     _flies_as_the_paper_mission("paper_mission_dynamic_rotor.yaml", paper_run, {
-        "tracking_overshoot": 13.4, "lateral_deviation": 3.62, "attitudes": 6.72, "controls_within_limits": 0.494,
-        "tension_difference_bound": 881.0})
+        "tracking_overshoot": 13.4, "lateral_deviation": 3.64, "attitudes": 7.05, "controls_within_limits": 0.494,
+        "tension_difference_bound": 884.0})
 
 
 @pytest.mark.slow
@@ -429,9 +430,9 @@ def test_the_paper_controller_is_unstable_against_the_dynamic_rotor_at_hover():
     """The finding of docs/uh60.md 11.7, pinned: the closed-loop step linearized at the paper's
     hover (twinlift.linear.linearize_step) has no unstable root with the quasi-steady plant,
     and with the dynamic rotor a pair near 2.85 rad/s with real part about +0.54/s (the pitch
-    rates and horizontal velocities of both helicopters): the controller's exact inversion of
-    the quasi-steady rotor does not tolerate the UH-60A's rotor lags (tau_f 0.082 s, inflow
-    0.06-0.08 s)."""
+    rates and horizontal velocities of both helicopters; +0.55 /s at 2.82 rad/s with the moment
+    forcing of the inflow): the controller's exact inversion of the quasi-steady rotor does not
+    tolerate the UH-60A's rotor lags (the loaded hover's flapping-inflow root -7.1 /s)."""
     from twinlift import linear
     worst = {}
     for rm in ("quasi_steady", "dynamic"):

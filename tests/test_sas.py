@@ -302,14 +302,15 @@ def dynamic_hover():
 
 
 @pytest.mark.parametrize("kt", [0.0, 40.0, 100.0])
-def test_the_dynamic_rotor_rests_in_the_quasi_steady_trim_with_the_inflow_gradient(kt):
+def test_the_dynamic_rotor_rests_in_its_quasi_steady_trim(kt):
     """The Pitt-Peters inflow and tip-path-plane states (uh60.main_rotor_dynamics) have the steady
-    state of the quasi-steady rotor with mr_inflow_gradient = 1: at that model's trim, with the
-    rotor states of uh60.rotor_dynamic_state, all 14 derivatives vanish, and the 9 body
-    derivatives are those of the quasi-steady linearization's trim."""
+    state of the quasi-steady rotor with the steady inflow gradient and the moment forcing
+    (uh60.dynamic_steady_params): at that model's trim, with the rotor states of
+    uh60.rotor_dynamic_state, all 14 derivatives vanish, and the 9 body derivatives are those of
+    the quasi-steady linearization's trim."""
     P = uh60.load_params()
     d = lz.linearize(P, kt, rotor_model="dynamic")
-    q = lz.linearize({**P, "mr_inflow_gradient": 1.0}, kt)
+    q = lz.linearize(uh60.dynamic_steady_params(P), kt)
     assert d.A.shape == (14, 14) and d.state_names[9:] == uh60.ROTOR_DYNAMIC_STATES
     assert np.abs(d.f0).max() < 1e-9
     np.testing.assert_allclose(d.x0[:9], q.x0, atol=1e-12)
@@ -317,35 +318,46 @@ def test_the_dynamic_rotor_rests_in_the_quasi_steady_trim_with_the_inflow_gradie
         assert d.x0[11] > 0.1 * d.x0[9]
 
 
-def test_dynamic_rotor_time_constants_at_hover_match_their_formulas(dynamic_hover):
-    """Hover, body held (the rotor block of A): the uniform inflow decays at Omega (4 lambda_0 +
-    a sigma/4)/M11 (Pitt-Peters with the thrust change dC_T/dlambda = a sigma/4 of blade-element
-    theory), the cyclic inflow at Omega lambda_0/M22, the tip-path plane at 1/tau_f with
-    tau_f = 2/(D Omega), which is 16/(gamma Omega) for a central hinge (atmosphere-and-envelope
-    notes 5.2-5.3: 0.060, 0.078 and 0.072 s for the UH-60A)."""
-    P = dynamic_hover.P
-    rd = uh60.main_rotor.data(P, P["rho"])
-    lam0 = dynamic_hover.x0[9]
-    assert lam0 == pytest.approx(math.sqrt(0.00581 / 2), rel=0.02)  # hover: sqrt(C_T/2)
-    ev = np.sort(np.linalg.eigvals(dynamic_hover.A[9:, 9:]).real)
-    uniform = rd.omega * (4 * lam0 + rd.lift_slope * rd.sigma / 4) / uh60.PP_M11
-    cyclic = rd.omega * lam0 / uh60.PP_M22
-    tau_f = uh60.flapping_time_constant(P, P["rho"])
-    assert -ev[0] == pytest.approx(uniform, rel=0.01)
-    np.testing.assert_allclose(-ev[1:], np.sort([cyclic, cyclic, 1 / tau_f, 1 / tau_f])[::-1], rtol=1e-6)
-    assert 1 / uniform == pytest.approx(0.060, abs=0.002) and 1 / cyclic == pytest.approx(0.078, abs=0.002)
-    assert tau_f == pytest.approx(0.082, abs=0.001)
-    P0 = {**P, "mr_hinge_offset": 0.0}
-    assert uh60.flapping_time_constant(P0, P["rho"]) == pytest.approx(16 / (rd.lock * rd.omega), rel=1e-12)
+def _rotor_block_roots(lin):
+    return np.sort_complex(np.linalg.eigvals(lin.A[9:, 9:]))
+
+
+def test_dynamic_rotor_hover_roots_match_an_independent_hover_model(dynamic_hover):
+    """Hover at 16,400 lb, body held (the rotor block of A), against tests/hover_rotor_model.py
+    (a hand-derived hover rotor from the sources: its own constants, Lock number, flap frequency
+    with the hinge offset, the three Pitt-Peters states with the moment forcing, momentum
+    theory's lambda_0 for T = W): the five roots of its first-order tip-path-plane model within
+    1 % (the uniform inflow -16.5 /s; the coupled flapping-inflow pairs -6.0 +/- 0.3j /s and
+    -26.0 +/- 0.3j /s). Its second-order multiblade flapping puts the regressing flap mode within
+    1 % of the first-order model's slow pair (the lag form holds), and without the moment forcing
+    the same model has the tip-path plane at -1/tau_f = -12.2 /s and the cyclic inflow at
+    -Omega lambda_0/M22 = -12.9 /s: the forcing halves the flapping root. A wrong M11 or M22, a
+    moment forcing of the wrong sign or none fails it."""
+    import hover_rotor_model as HR
+    got = _rotor_block_roots(dynamic_hover)
+    lam0, A = HR.first_order(HR.WEIGHT)
+    ref = HR.roots(A)
+    assert dynamic_hover.x0[9] == pytest.approx(lam0, rel=0.005)
+    for g, r in zip(got, ref):
+        assert abs(g - r) < 0.01 * abs(r), (got, ref)
+    slow = min(got, key=lambda e: abs(e.real))
+    assert slow.real == pytest.approx(-6.0, abs=0.1)
+    regressing = max(HR.roots(HR.second_order(HR.WEIGHT)[1]), key=lambda e: e.real)
+    assert regressing.real == pytest.approx(slow.real, rel=0.01)
+    thrust_only = HR.roots(HR.first_order(HR.WEIGHT, moments=False)[1])
+    np.testing.assert_allclose(np.sort(thrust_only.real)[-2:], [-1 / HR.TAU_F] * 2, rtol=1e-12)
+    assert 1.9 < -1 / HR.TAU_F / slow.real < 2.1
+    assert float(uh60.flapping_time_constant(dynamic_hover.P, P["rho"])) == pytest.approx(HR.TAU_F, rel=1e-9)
 
 
 def test_dynamic_rotor_keeps_the_slow_modes_and_couples_the_fast_ones(dynamic_hover):
-    """Beside the quasi-steady rotor (with the same steady inflow): the modes slower than 1 rad/s
-    move by less than 5 %, the five rotor modes lie beyond 8 rad/s, and the two fast body
-    subsidences of the quasi-steady model (-2.5 and -2.2 /s) become one coupled oscillation
-    with the rotor lag (-2.3 +/- 1.0j /s): the dynamics the controller's quasi-steady design
-    model does not have."""
-    q = lz.linearize({**dynamic_hover.P, "mr_inflow_gradient": 1.0}, 0.0)
+    """Beside the quasi-steady rotor with the same steady state (inflow gradient and moment
+    forcing): the six modes slower than 1 rad/s move by less than 5 %; three rotor roots lie
+    beyond 15 rad/s (the inflow-flapping pair and the uniform inflow); the quasi-steady model's
+    fast body subsidence (-5.2 /s) and its pitch-roll one (-1.5 /s) become, with the rotor's lag,
+    four roots between 1.5 and 15 rad/s among them a roll oscillation (-3.3 +/- 4.3j /s) with
+    the flapping: the dynamics the controller's quasi-steady design model does not have."""
+    q = lz.linearize(uh60.dynamic_steady_params(dynamic_hover.P), 0.0)
     eq = np.linalg.eigvals(q.A)
     ed = np.linalg.eigvals(dynamic_hover.A)
     slow_q = sorted((e for e in eq if 1e-9 < abs(e) < 1.0), key=lambda e: (e.real, e.imag))
@@ -353,32 +365,32 @@ def test_dynamic_rotor_keeps_the_slow_modes_and_couples_the_fast_ones(dynamic_ho
     assert len(slow_q) == len(slow_d) == 6
     for a, b in zip(slow_q, slow_d):
         assert abs(a - b) < 0.05 * abs(a), (a, b)
-    assert sum(abs(e) > 8.0 for e in ed) == 5
-    fast_q = [e for e in eq if abs(e) > 1.5]
-    fast_d = [e for e in ed if 1.5 < abs(e) < 8.0]
+    assert sum(abs(e) > 15.0 for e in ed) == 3
+    fast_q = [e for e in eq if abs(e) > 1.2]
+    fast_d = [e for e in ed if 1.5 < abs(e) < 15.0]
     assert len(fast_q) == 2 and all(abs(e.imag) < 1e-9 for e in fast_q)
-    assert len(fast_d) == 2 and all(abs(e.imag) > 0.5 for e in fast_d)
+    assert len(fast_d) == 4 and sum(abs(e.imag) > 3.0 for e in fast_d) == 2
     names = [m.name for m in lz.modes(dynamic_hover.A, dynamic_hover.state_names, lz.DYNAMIC_MODE_SCALE)]
     assert sum("inflow" in n or "flapping" in n for n in names) >= 2
 
 
 def test_dynamic_rotor_keeps_the_slow_modes_at_40_kt():
     """The same comparison in forward flight (docs/uh60.md 11.7, 40 kt): the six roots slower
-    than 1.2 rad/s, the unstable +0.29 /s divergence among them, move by less than 5 %
-    against the quasi-steady rotor with the same steady inflow; the five rotor modes lie beyond
-    8 rad/s; the fast body pair (-2.77 +/- 0.62j /s) stays a pair, more oscillatory with the
-    rotor lag (-2.89 +/- 1.36j /s)."""
+    than 1.2 rad/s, the unstable +0.25 /s divergence among them, move by less than 5 %
+    against the quasi-steady rotor with the same steady state; three rotor roots lie beyond
+    15 rad/s; the two fast body subsidences (-4.7 and -2.3 /s) become two oscillations with the
+    rotor lag (-4.3 +/- 4.4j and -2.7 +/- 1.3j /s)."""
     P = uh60.load_params()
     ed = np.linalg.eigvals(lz.linearize(P, 40.0, rotor_model="dynamic").A)
-    eq = np.linalg.eigvals(lz.linearize({**P, "mr_inflow_gradient": 1.0}, 40.0).A)
+    eq = np.linalg.eigvals(lz.linearize(uh60.dynamic_steady_params(P), 40.0).A)
     slow_q = sorted((e for e in eq if 1e-9 < abs(e) < 1.2), key=lambda e: (e.real, e.imag))
     slow_d = sorted((e for e in ed if 1e-9 < abs(e) < 1.2), key=lambda e: (e.real, e.imag))
     assert len(slow_q) == len(slow_d) == 6
     for a, b in zip(slow_q, slow_d):
         assert abs(a - b) < 0.05 * abs(a), (a, b)
-    assert max(e.real for e in slow_d) == pytest.approx(0.29, abs=0.02)
-    assert sum(abs(e) > 8.0 for e in ed) == 5
+    assert max(e.real for e in slow_d) == pytest.approx(0.25, abs=0.02)
+    assert sum(abs(e) > 15.0 for e in ed) == 3
     fast_q = [e for e in eq if abs(e) > 1.2]
-    fast_d = [e for e in ed if 1.2 < abs(e) < 8.0]
-    assert len(fast_q) == len(fast_d) == 2
-    assert max(abs(e.imag) for e in fast_d) > 1.5 * max(abs(e.imag) for e in fast_q)
+    fast_d = [e for e in ed if 1.2 < abs(e) < 15.0]
+    assert len(fast_q) == 2 and all(abs(e.imag) < 1e-9 for e in fast_q)
+    assert len(fast_d) == 4 and all(abs(e.imag) > 1.0 for e in fast_d)

@@ -24,13 +24,16 @@ on both rotors (``mr_tip_loss``, ``tr_tip_loss``, ``mr_kappa``, ``tr_kappa``, ``
 GenHel's wake-skew interference factors at the stabilator and fin (``tail_wake_model``), GenHel's
 stabilator lift and drag tables (``hs_surface_tables``, :func:`empennage.table_coefficients`), the
 tail rotor's thrust-proportional coning and fin blockage (``tr_coning_deg_per_lb``,
-``tr_blockage``, ``tr_blockage_kt``), and the steady inflow gradient (``mr_inflow_gradient``).
+``tr_blockage``, ``tr_blockage_kt``), and the steady inflow gradient (``mr_inflow_gradient``), with
+the moment forcing of Pitt-Peters (``mr_inflow_moments``, issue 30: the dynamic rotor's steady
+state, :func:`_full_steady_inflow`).
 They are assembled here from the component modules' public functions (:func:`_lift_rotor`
 explains how the tip loss reuses :mod:`.rotor`).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 
@@ -50,7 +53,12 @@ RESOURCE = "twinlift.aero:data/uh60.yaml"
 #: values of these are part of its structure (twinlift.model.system.Plant.options), folded into its
 #: compiled code like the cable model; changing one compiles once (docs/performance.md)
 MODEL_OPTIONS = ("tail_wake_model", "wake_far_field", "tr_coning_option", "kappa_in_inflow", "emp_resolution",
-                 "mr_inflow_gradient", "hs_surface_tables")
+                 "mr_inflow_gradient", "hs_surface_tables", "mr_inflow_moments")
+
+#: the model options of the dynamic rotor's quasi-steady limit (its trim, its rest state, the
+#: controller's design model against it): the steady state of Pitt-Peters with its skew and its
+#: moment forcing (:func:`main_rotor_dynamics`, docs/uh60.md 11.7)
+DYNAMIC_STEADY_OPTIONS = {"mr_inflow_gradient": 1.0, "mr_inflow_moments": 1.0}
 
 Z_NAMES = [
     "a0",        # main-rotor coning, rad
@@ -94,7 +102,18 @@ def load_params(overrides: dict | None = None) -> dict:
         if isinstance(v, (int, float)) and float(v) not in (0.0, 1.0):
             raise ConfigError(f"{name}: expected 0 or 1 (a model option: it chooses between equations; "
                               f"twinlift/aero/data/uh60.yaml), got {v:g}")
+    _check_moments_option(P)
     return P
+
+
+def _check_moments_option(P, where: str = "") -> None:
+    """ConfigError when ``mr_inflow_moments`` is 1 and ``mr_inflow_gradient`` 0 (plain numbers):
+    the moment forcing is part of the Pitt-Peters steady state that the gradient option switches on,
+    and alone it would be ignored."""
+    m, g = P["mr_inflow_moments"], P["mr_inflow_gradient"]
+    if _is_number(m, 1.0) and _is_number(g, 0.0):
+        raise ConfigError(f"{where}mr_inflow_moments: 1 needs mr_inflow_gradient: 1 (the moment forcing is part "
+                          f"of the steady Pitt-Peters inflow that mr_inflow_gradient switches on; docs/uh60.md 11.7)")
 
 
 def flapping(z):
@@ -138,6 +157,17 @@ def _local(vb, wind):
 def _is_number(x, value):
     """True if ``x`` is a plain number equal to ``value`` (not a CasADi expression)."""
     return isinstance(x, (int, float)) and float(x) == value
+
+
+def _is_off(x):
+    """True if the option ``x`` is zero as a plain number or as a constant CasADi scalar (a plant's
+    folded option, system.Plant.aero): the branch it switches is then not built at all, where
+    CasADi's folding of ``x * 0`` would not undo its Newton steps to the last bit."""
+    if _is_number(x, 0.0):
+        return True
+    if isinstance(x, (ca.SX, ca.MX)) and x.is_scalar() and x.is_constant():
+        return float(ca.evalf(x)) == 0.0
+    return False
 
 
 def _lift_rotor(kin, rd, B, twist_deg):
@@ -265,6 +295,131 @@ def _gyroscopic_terms(hs, l1s, l1c):
     return ca.vertcat(0.0, -2.0 * hs * l1s, 2.0 * hs * l1c)
 
 
+# ------------------------------------------------------------ Pitt-Peters (docs/uh60.md 11.7)
+#
+# States nu = (lambda_0, lambda_1s, lambda_1c): the induced inflow lambda_0 + x (lambda_1s sin psi +
+# lambda_1c cos psi), + down, psi from the tail in the sense of rotation, shaft axes. The model is
+# the V L^-1 form  M dnu/dt / Omega + V L^-1 nu = (kappa C_T, -C_L, -C_M)  (Pitt & Peters, Vertica 5,
+# 1981; Peters & HaQuang, JAHS 33(4), 1988; the same L, V and forcing in J-GenHel's GenHel.jl).
+# C_L, C_M are the aerodynamic roll and pitch moments of the disk loading about the hub centre over
+# rho pi R^2 (Omega R)^2 R, + right wing down and + nose up in shaft axes (rotor.moment_quadrature).
+# The signs for these axes, derived (docs/uh60.md 11.7, tested in tests/test_aero_uh60.py):
+#   * a blade at azimuth psi lies at x R (-cos psi, sin psi, 0) (psi = 90 deg on the right, 180 at
+#     the nose); its lift dL acts along -z_H, so its moment is x R dL (-sin psi, -cos psi, 0):
+#     C_L = -(a sigma/2) <int x l sin psi dx>, C_M = -(a sigma/2) <int x l cos psi dx>.
+#   * more lift on the left (C_L > 0) must give more downwash on the left, i.e. lambda_1s < 0;
+#     more lift at the nose (C_M > 0) more downwash at the nose, lambda_1c < 0. With L's diagonal
+#     and V positive that is the forcing (-C_L, -C_M); the induced harmonics then lower the lift
+#     where it was raised (u_P gains -x (lambda_1s sin psi + lambda_1c cos psi)): they oppose the
+#     moment.
+#   * the skew couplings: the wake of a uniform load passes under the rear of the disk, so C_T
+#     raises the inflow at the rear (lambda_1c > 0 along the flight direction, psi = 0 at the tail):
+#     L31 = +(15 pi/64) X; the wake of a load at the nose passes under the whole disk, that of a
+#     load at the tail under none of it, so C_M > 0 raises lambda_0: with the forcing -C_M,
+#     L13 = -(15 pi/64) X. Both are those of the sources for this azimuth origin.
+# L is Pitt-Peters' wind-axis matrix turned into shaft axes by the in-plane flow direction: with
+# the skew vector d = tan(chi/2) (-mu_y, mu_x)/mu in the (1s, 1c) plane (the flight direction),
+# X^2 = |d|^2, L = [[1/2, -c d^T], [c d, 2 (1 + X^2) I - 4 d d^T]], c = 15 pi/64, whose inverse
+# (_pp_inverse) is written in closed form, regular at mu = 0.
+
+#: Pitt-Peters' skew coupling L31 = c tan(chi/2): c = 15 pi/64
+_PP_C = INFLOW_GRADIENT / 2.0
+
+
+def _pp_inverse(d1, d2):
+    """``L^-1`` of Pitt-Peters in shaft axes, rows and columns ``(lambda_0, lambda_1s, lambda_1c)``,
+    for the skew vector ``d = (d1, d2)`` (above). In wind axes ``d = (0, X)`` and the inverse of
+    ``[[1/2, -c X], [c X, 2 (1 - X^2)]]`` is ``[[2 (1 - X^2), c X], [-c X, 1/2]]/Delta``,
+    ``Delta = 1 - (1 - c^2) X^2``; across the flight direction ``1/(2 (1 + X^2))``; turned back:
+
+        L^-1 = [[2 (1 - X^2)/Delta, (c/Delta) d^T], [-(c/Delta) d, I/(2 (1 + X^2)) + (2 - c^2) d d^T/(2 Delta (1 + X^2))]].
+    """
+    c = _PP_C
+    x2 = d1 * d1 + d2 * d2
+    delta = 1.0 - (1.0 - c * c) * x2
+    q = 1.0 / (2.0 * (1.0 + x2))
+    r = (2.0 - c * c) / (2.0 * delta * (1.0 + x2))
+    k = c / delta
+    return ((2.0 * (1.0 - x2) / delta, k * d1, k * d2),
+            (-k * d1, q + r * d1 * d1, r * d1 * d2),
+            (-k * d2, r * d1 * d2, q + r * d2 * d2))
+
+
+def _pp_flow(mux, muy, lam, lam0, e2):
+    """``(V_T, V_m, d)`` of Pitt-Peters: the flow through the disk ``V_T = sqrt(mu^2 + lambda^2)``,
+    the mass-flow parameter of the first harmonics ``V_m = (mu^2 + lambda_t (lambda_t + lambda_0))/V_T``
+    (``lambda_t = -lambda`` the total inflow + down) and the skew vector ``d = (-mu_y, mu_x)/(V_T +
+    |lambda|)`` (``tan(chi/2) = mu/(V_T + |lambda|)``, :func:`_skew_speeds`), regularized by ``e2 =
+    eps_inflow^2`` as Glauert's law is. ``lambda`` the total inflow ratio, + up."""
+    mu2 = mux * mux + muy * muy
+    v_t = ca.sqrt(mu2 + lam * lam + e2)
+    a_l = ca.sqrt(lam * lam + e2)
+    v_m = (mu2 - lam * (lam0 - lam)) / v_t
+    den = v_t + a_l
+    return v_t, v_m, (-muy / den, mux / den)
+
+
+#: the parameters of :func:`_pp_steady_function`, in order
+_PP_STEADY_PARAMS = ("mux", "muy", "muz", "e2", "kappa", "skew", "moments", "ct0", "ct1", "cts_s", "cts_c",
+                     "cm0_l", "cm0_m", "cm1_l", "cm1_m", "cms_ls", "cms_lc", "cms_ms", "cms_mc")
+
+
+@functools.lru_cache(maxsize=None)
+def _pp_steady_function() -> ca.Function:
+    """``(lambda, p) -> (h, dh/dlambda, s)``: the steady state of Pitt-Peters at a trial total inflow
+    ``lambda`` (+ up). ``p`` (:data:`_PP_STEADY_PARAMS`): the hub motion, ``e2 = eps_inflow^2``, kappa,
+    the skew and moment switches (0 or 1), and the blade element as affine functions of ``lambda``
+    and the harmonics ``s = (lambda_1s, lambda_1c)``: ``C_T = ct0 + ct1 lambda + cts . s``,
+    ``(C_L, C_M) = cm0 + cm1 lambda + cms s`` (the flapping's answer to both included). With
+    ``lambda_0 = mu_z - lambda`` and ``w = L^-1 nu``, the first-harmonic rows ``V_m w_j + C_j = 0``
+    (moments switched on) are linear in ``s`` and solved; ``h = kappa C_T - V_T' w_0`` is the
+    uniform row's residual in the momentum form of Glauert's law (``V_T'`` of the ideal inflow
+    ``lambda_0/kappa - mu_z``, as :func:`main_rotor_dynamics`). Built once with SX symbols; its
+    derivative is CasADi's, so that the Newton steps of :func:`_full_steady_inflow` are exact."""
+    lam = ca.SX.sym("lambda")
+    p = ca.SX.sym("p", len(_PP_STEADY_PARAMS))
+    v = dict(zip(_PP_STEADY_PARAMS, ca.vertsplit(p)))
+    lam0 = v["muz"] - lam
+    v_t, v_m, (d1, d2) = _pp_flow(v["mux"], v["muy"], lam, lam0, v["e2"])
+    Li = _pp_inverse(v["skew"] * d1, v["skew"] * d2)
+    m = v["moments"]
+    a11, a12 = v_m * Li[1][1] + m * v["cms_ls"], v_m * Li[1][2] + m * v["cms_lc"]
+    a21, a22 = v_m * Li[2][1] + m * v["cms_ms"], v_m * Li[2][2] + m * v["cms_mc"]
+    b1 = -v_m * Li[1][0] * lam0 - m * (v["cm0_l"] + v["cm1_l"] * lam)
+    b2 = -v_m * Li[2][0] * lam0 - m * (v["cm0_m"] + v["cm1_m"] * lam)
+    det = a11 * a22 - a12 * a21
+    s1, s2 = (a22 * b1 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det
+    ct = v["ct0"] + v["ct1"] * lam + v["cts_s"] * s1 + v["cts_c"] * s2
+    lam_ideal = lam0 / v["kappa"] - v["muz"]
+    v_t0 = ca.sqrt(v["mux"] * v["mux"] + v["muy"] * v["muy"] + lam_ideal * lam_ideal + v["e2"])
+    h = v["kappa"] * ct - v_t0 * (Li[0][0] * lam0 + Li[0][1] * s1 + Li[0][2] * s2)
+    return ca.Function("pitt_peters_steady", [lam, p], [h, ca.jacobian(h, lam), ca.vertcat(s1, s2)],
+                       ["lambda", "p"], ["h", "dh", "s"])
+
+
+#: Newton steps of the steady Pitt-Peters inflow with its moment forcing, from the thrust-only
+#: steady state (the envelope check of tests/test_aero_uh60.py: at rest to 1e-11 wherever the
+#: mass-flow parameter V_m is positive; 3e-9 in 20 ft/s of descent at 13 deg of collective, the
+#: windmill-brake state V_m < 0, where momentum theory does not hold)
+N_PP_NEWTON = 6
+
+
+def _pp_params(kin, P, kappa, skew, moments, ct0, ct1, cts=(0.0, 0.0), cm0=(0.0, 0.0), cm1=(0.0, 0.0),
+               cms=((0.0, 0.0), (0.0, 0.0))):
+    e2 = P["eps_inflow"] * P["eps_inflow"]
+    return ca.vertcat(kin.mux, kin.muy, kin.muz, e2, kappa, skew, moments, ct0, ct1, cts[0], cts[1], cm0[0], cm0[1],
+                      cm1[0], cm1[1], cms[0][0], cms[0][1], cms[1][0], cms[1][1])
+
+
+def _moment_coefficients(ms, a, lam_e, B, k_e):
+    """``(C_L, C_M)`` of the real disk from the equivalent rotor's :class:`rotor.MomentSystem`
+    (:func:`_lift_rotor`: moments scale with ``B^5`` from the equivalent rotor's ``rho pi (B R)^2
+    (Omega B R)^2 B R``) at flapping ``a`` and the equivalent rotor's inflow ``lam_e = lambda/B``."""
+    f = -(B**5) * k_e
+    m = ms.at(a, lam_e)
+    return f * m[0], f * m[1]
+
+
 def _kappa_torque(P, prefix, ld, lam_i, radius):
     """Torque added by kappa when it is not in the inflow law: ``(kappa - 1) T v_i / Omega``
     (``v_i/Omega = lambda_i R``), or None when it is a plain-number zero."""
@@ -275,14 +430,22 @@ def _kappa_torque(P, prefix, ld, lam_i, radius):
 
 
 def _main_rotor_state(vb, om, u, P, rho):
-    """:func:`main_rotor.state` with tip loss, kappa and the inflow gradient: ``(a, lambda, delta, C_T)``.
+    """:func:`main_rotor.state` with tip loss, kappa and the inflow gradient: ``(a, lambda, delta, C_T)``
+    (:func:`_main_rotor_steady` without the harmonics)."""
+    return _main_rotor_steady(vb, om, u, P, rho)[:4]
+
+
+def _main_rotor_steady(vb, om, u, P, rho):
+    """``(a, lambda, delta, C_T, harmonics)`` of the quasi-steady main rotor with tip loss, kappa and
+    the steady inflow harmonics ``(lambda_1s, lambda_1c)`` (None for the uniform inflow).
 
     With the gradient (:func:`_inflow_gradient`) the flapping and thrust are affine in ``g`` too
     (the hub rates enter the harmonic balance linearly), ``a = a_c + a_l lambda/B + a_g g`` and
     ``C_T = ct0 + ct1 lambda + ct_g g``, where the unit-``g`` terms come from the flapping at the
     rates of :func:`_with_harmonics` less the gyroscopic terms ``2 h_s (p cos psi - q sin psi)`` that
     the substitution would wrongly change (:func:`_gyroscopic_terms`); Glauert's law is then solved with ``g(lambda)`` inside
-    (Newton, exact derivative)."""
+    (Newton, exact derivative). With the moment forcing (``mr_inflow_moments``) the harmonics are
+    those of the full steady state, :func:`_full_steady_inflow`."""
     kin = main_rotor.kinematics(vb, om, P)
     rd = main_rotor.data(P, rho)
     B = P["mr_tip_loss"]
@@ -294,7 +457,9 @@ def _main_rotor_state(vb, om, u, P, rho):
         lam = _solve_inflow_kappa(ct0, ct1, kin, P, "mr")
         a = a_c + a_l * (lam / B)
         ct = ct0 + ct1 * lam
-        return a, lam, rotor.profile_drag(ct, rd), ct
+        return a, lam, rotor.profile_drag(ct, rd), ct, None
+    if not _is_off(P["mr_inflow_moments"]):
+        return _full_steady_inflow(kin, kin_e, rd, rd_e, fs, a_c, a_l, ct0, ct1, u, P, B)
     unit = _gradient_harmonics(kin, 1.0)  # the harmonics of g = 1
     fs1 = rotor.flapping_system(_with_harmonics(kin_e, *unit), u[0], u[1], u[2], rd_e)
     f0_g = fs1.f0 - fs.f0 + _gyroscopic_terms(rd_e.hs, *unit)
@@ -308,7 +473,71 @@ def _main_rotor_state(vb, om, u, P, rho):
     g = _inflow_gradient(kin, lam, P)[0]
     a = a_c + a_l * (lam / B) + a_g * g
     ct = ct0 + ct1 * lam + ct_g * g
-    return a, lam, rotor.profile_drag(ct, rd), ct
+    return a, lam, rotor.profile_drag(ct, rd), ct, _gradient_harmonics(kin, g)
+
+
+def _full_steady_inflow(kin, kin_e, rd, rd_e, fs, a_c, a_l, ct0, ct1, u, P, B):
+    """The steady state of Pitt-Peters with the moment forcing (``mr_inflow_moments = 1``): the
+    rest state of :func:`main_rotor_dynamics`, as :func:`_main_rotor_steady` returns it.
+
+    Each harmonic ``s_k`` of the induced inflow enters the blade element as a hub rate
+    (:func:`_with_harmonics`), so the flapping, thrust and moments are affine in ``(lambda, s)``:
+    ``a = a_c + a_l lambda/B + A_s s`` (unit harmonics, gyroscopic terms kept at the true rates),
+    ``C_T = ct0 + ct1 lambda + cts . s`` and ``(C_L, C_M)`` from :func:`rotor.moment_system` with
+    that flapping. :func:`_pp_steady_function` solves the first-harmonic rows for ``s`` at each
+    ``lambda``; :data:`N_PP_NEWTON` Newton steps on the uniform row, from the thrust-only steady
+    state (:func:`_inflow_gradient`, Glauert's law with ``g(lambda)``), find ``lambda``."""
+    hs, k_e = rd_e.hs, rd_e.lift_slope * rd_e.sigma / 2
+    a_h, ct_h = [], []
+    for unit in ((1.0, 0.0), (0.0, 1.0)):
+        fs1 = rotor.flapping_system(_with_harmonics(kin_e, *unit), u[0], u[1], u[2], rd_e)
+        a_k = ca.solve(fs.K, fs1.f0 - fs.f0 + _gyroscopic_terms(hs, *unit))
+        a_h.append(a_k)
+        ct_h.append(B**4 * k_e * (fs1.t0 - fs.t0 + sum(fs.ta[j] * a_k[j] for j in range(3))))
+    ms = rotor.moment_system(kin_e, u[0], u[1], u[2], rd_e)
+    f5, f4 = -(B**5) * k_e, -(B**4) * k_e
+    cm0 = [f5 * (ms.m0[i] + sum(ms.ma[i][j] * a_c[j] for j in range(3))) for i in range(2)]
+    cm1 = [f4 * (ms.ml[i] + sum(ms.ma[i][j] * a_l[j] for j in range(3))) for i in range(2)]
+    cms = [[f5 * (-ms.mr[i][k] + sum(ms.ma[i][j] * a_h[k][j] for j in range(3))) for k in range(2)] for i in range(2)]
+    kappa = 1.0 + P["kappa_in_inflow"] * (P["mr_kappa"] - 1.0)
+    on = P["mr_inflow_gradient"]
+    p = _pp_params(kin, P, kappa, on, on * P["mr_inflow_moments"], ct0, ct1, ct_h, cm0, cm1, cms)
+    # start: the thrust-only steady state (the gradient option's)
+    unit = _gradient_harmonics(kin, 1.0)
+    ct_g = ct_h[0] * unit[0] + ct_h[1] * unit[1]
+
+    def thrust_of_gradient(lam):
+        g, dg = _inflow_gradient(kin, lam, P)
+        return ct_g * g, ct_g * dg
+    lam = _solve_inflow_kappa(ct0, ct1, kin, P, "mr", extra=thrust_of_gradient)
+    f = _pp_steady_function()
+    for _ in range(N_PP_NEWTON):
+        h, dh, _ = f(lam, p)
+        lam = lam - h / ca.fmax(dh, kappa * ct1)
+    s = f(lam, p)[2]
+    a = a_c + a_l * (lam / B) + a_h[0] * s[0] + a_h[1] * s[1]
+    ct = ct0 + ct1 * lam + ct_h[0] * s[0] + ct_h[1] * s[1]
+    return a, lam, rotor.profile_drag(ct, rd), ct, (s[0], s[1])
+
+
+def _steady_harmonics_of(kin, u, a, lam, P, rho):
+    """The steady harmonics with the moment forcing for a given rotor state (flapping ``a`` and
+    inflow ``lam`` of :func:`rotor_state`) and the blade angles ``u``: the first-harmonic rows of
+    :func:`_pp_steady_function` with the flapping held, linear in ``s`` and solved once. At the
+    controls of that rotor state they are :func:`_full_steady_inflow`'s (the same equations at
+    its solution); :func:`wrench` uses them when the harmonics are not states."""
+    rd = main_rotor.data(P, rho)
+    B = P["mr_tip_loss"]
+    kin_e, rd_e = _lift_rotor(kin, rd, B, P["mr_twist_deg"])
+    k_e = rd_e.lift_slope * rd_e.sigma / 2
+    ms = rotor.moment_system(kin_e, u[0], u[1], u[2], rd_e)
+    cm0 = _moment_coefficients(ms, a, lam / B, B, k_e)
+    f5 = B**5 * k_e
+    cms = [[f5 * ms.mr[i][k] for k in range(2)] for i in range(2)]
+    on = P["mr_inflow_gradient"]
+    p = _pp_params(kin, P, 1.0, on, on * P["mr_inflow_moments"], 0.0, 0.0, cm0=cm0, cms=cms)
+    s = _pp_steady_function()(lam, p)[2]
+    return s[0], s[1]
 
 
 def _tail_rotor_state(vb, om, u, P, rho):
@@ -358,6 +587,8 @@ def _main_rotor_body_loads(vb, om, u, a, lam, delta, P, rho, harmonics=None):
     (:func:`main_rotor_dynamics`), instead of the option's steady ones."""
     kin = main_rotor.kinematics(vb, om, P)
     rd = main_rotor.data(P, rho)
+    if harmonics is None and not (_is_off(P["mr_inflow_gradient"]) or _is_off(P["mr_inflow_moments"])):
+        harmonics = _steady_harmonics_of(kin, u, a, lam, P, rho)
     if harmonics is None:
         grad = _inflow_gradient(kin, lam, P)
         harmonics = None if grad is None else _gradient_harmonics(kin, grad[0])
@@ -482,24 +713,28 @@ def _flap_lag(rd):
 def main_rotor_dynamics(vb, om, u, r, P, rho, wind=None):
     """``(dr/dt, z)``: the main rotor with dynamic inflow and tip-path-plane flapping.
 
-    ``r`` = :data:`ROTOR_DYNAMIC_STATES`. Inflow: Pitt-Peters in the ``V L^-1`` form (docs/uh60.md
-    11.7), ``M dnu/dt / Omega + V L^-1 nu = (C_T, 0, 0)`` with ``nu = (lambda_0, lambda_1s,
-    lambda_1c)``, ``M = diag(M11, M22, M22)``, ``V = diag(V_T, V_m, V_m)``, ``V_T = sqrt(mu^2 +
-    lambda^2)``, ``V_m = (mu^2 + lambda (lambda + lambda_0))/V_T`` (``lambda = lambda_0 - mu_z`` the total
-    inflow, + down) and ``L`` in shaft axes: Pitt-Peters' wind-axis matrix turned by the in-plane
-    flow direction, ``X = tan(chi/2)`` along it (components ``mu_x, mu_y`` over ``V_T + abs(lambda)``).
-    The aerodynamic-moment forcing ``C_L, C_M`` is left out, as in ``mr_inflow_gradient``, so the
-    steady state is exactly that option's inflow. Flapping: ``tau_f d(a1, b1)/dt = (a1, b1)_qs -
-    (a1, b1)`` (:func:`flapping_time_constant`), ``(a1, b1)_qs`` the quasi-steady flapping at the
-    current inflow states; coning ``a0`` quasi-steady (its mode is an oscillation near 1/rev).
-    The thrust ``C_T`` is that of the blade element with these flapping and inflow states.
+    ``r`` = :data:`ROTOR_DYNAMIC_STATES`. Inflow: the three-state Pitt-Peters model in the ``V L^-1``
+    form with its thrust and moment forcing (docs/uh60.md 11.7; signs derived above
+    :func:`_pp_inverse`),
+
+        M dnu/dt / Omega + V L^-1 nu = (kappa C_T, -C_L, -C_M),   nu = (lambda_0, lambda_1s, lambda_1c),
+
+    ``M = diag(M11, M22, M22)``, ``V = diag(V_T, V_m, V_m)`` and ``L`` in shaft axes
+    (:func:`_pp_flow`, :func:`_pp_inverse`: Pitt-Peters' wind-axis matrix turned by the in-plane
+    flow direction, ``X = tan(chi/2)`` along it). ``C_T`` and the aerodynamic hub moments about the
+    rotor centre ``C_L``, ``C_M`` (:func:`rotor.moment_system`) are those of the blade element with
+    the flapping and inflow states. Flapping: ``tau_f d(a1, b1)/dt = (a1, b1)_qs - (a1, b1)``
+    (:func:`flapping_time_constant`), ``(a1, b1)_qs`` the quasi-steady flapping at the current
+    inflow states; coning ``a0`` quasi-steady (its mode is an oscillation near 1/rev).
 
     ``z`` is the rotor state (:data:`Z_NAMES`) for :func:`wrench` with
     ``harmonics=(r[1], r[2])``: the main rotor's from ``r``, the tail rotor's and the stabilator's
     quasi-steady. In a steady state ``dr/dt = 0``, ``z`` is :func:`rotor_state`'s with
-    ``mr_inflow_gradient = 1``. The induced-power factor in the inflow (``mr_kappa`` with
-    ``kappa_in_inflow = 1``, :func:`_solve_inflow_kappa`) scales the forcing to ``kappa C_T``, with
-    ``V_T`` of the ideal inflow ``lambda_0/kappa - mu_z``: the same steady state."""
+    :data:`DYNAMIC_STEADY_OPTIONS` (the steady inflow gradient with the moment forcing,
+    :func:`_full_steady_inflow`). The induced-power factor in the inflow (``mr_kappa`` with
+    ``kappa_in_inflow = 1``, :func:`_solve_inflow_kappa`) scales the thrust forcing to
+    ``kappa C_T``, with ``V_T`` of the ideal inflow ``lambda_0/kappa - mu_z``: the same steady
+    state."""
     vb, om, u = fr.components(vb, "vb"), fr.components(om, "om"), fr.components(u, "u", 4)
     kappa = 1.0 + P["kappa_in_inflow"] * (P["mr_kappa"] - 1.0)
     lam0, l1s, l1c, a1, b1 = (r[i] for i in range(5))
@@ -516,29 +751,20 @@ def main_rotor_dynamics(vb, om, u, r, P, rho, wind=None):
     a0 = (rhs[0] - fs.K[0, 1] * a1 - fs.K[0, 2] * b1) / fs.K[0, 0]
     k_e = rd_e.lift_slope * rd_e.sigma / 2
     ct = B**4 * k_e * (fs.t0 + fs.ta[0] * a0 + fs.ta[1] * a1 + fs.ta[2] * b1) + B**3 * k_e * fs.tl * lam
+    c_l, c_m = _moment_coefficients(rotor.moment_system(kin_e, u[0], u[1], u[2], rd_e), (a0, a1, b1), lam / B, B, k_e)
     # Pitt-Peters
     e2 = P["eps_inflow"] * P["eps_inflow"]
-    lam_pp = -lam
-    mu2 = kin.mux * kin.mux + kin.muy * kin.muy
-    v_t, a_l = _skew_speeds(kin, lam, P)
-    v_m = (mu2 + lam_pp * (lam_pp + lam0)) / v_t
+    v_t, v_m, (d1, d2) = _pp_flow(kin.mux, kin.muy, lam, lam0, e2)
     if _is_number(kappa, 1.0):
         v_t0, f_t = v_t, ct
     else:
         lam_ideal = lam0 / kappa - kin.muz
-        v_t0, f_t = ca.sqrt(mu2 + lam_ideal * lam_ideal + e2), kappa * ct
-    den = v_t + a_l
-    xx, xy = kin.mux / den, kin.muy / den
-    c = INFLOW_GRADIENT / 2.0  # L31 = (15 pi/64) tan(chi/2)
-    x2 = xx * xx + xy * xy
-    # rows/columns (lambda_0, lambda_1s, lambda_1c); the flight direction is (-X_y, X_x) in (1s, 1c)
-    L = ca.blockcat([[0.5, c * xy, -c * xx],
-                     [-c * xy, 2 * (1 + x2) - 4 * xy * xy, 4 * xx * xy],
-                     [c * xx, 4 * xx * xy, 2 * (1 + x2) - 4 * xx * xx]])
-    nu = ca.vertcat(lam0, l1s, l1c)
-    w = ca.solve(L, nu)
+        v_t0, f_t = ca.sqrt(kin.mux * kin.mux + kin.muy * kin.muy + lam_ideal * lam_ideal + e2), kappa * ct
+    Li = _pp_inverse(d1, d2)
+    w = [Li[i][0] * lam0 + Li[i][1] * l1s + Li[i][2] * l1c for i in range(3)]
     omega = rd.omega
-    nu_dot = omega * ca.vertcat((f_t - v_t0 * w[0]) / PP_M11, -v_m * w[1] / PP_M22, -v_m * w[2] / PP_M22)
+    nu_dot = omega * ca.vertcat((f_t - v_t0 * w[0]) / PP_M11, (-c_l - v_m * w[1]) / PP_M22,
+                                (-c_m - v_m * w[2]) / PP_M22)
     tau = _flap_lag(rd)
     r_dot = ca.vertcat(nu_dot, (a_qs[1] - a1) / tau, (a_qs[2] - b1) / tau)
     at, lam_t, delta_t, _ = _tail_rotor_state(loc["tr"], om, u, P, rho)
@@ -548,16 +774,21 @@ def main_rotor_dynamics(vb, om, u, r, P, rho, wind=None):
     return r_dot, z
 
 
+def dynamic_steady_params(P) -> dict:
+    """``P`` with :data:`DYNAMIC_STEADY_OPTIONS`: the quasi-steady rotor whose steady state is the
+    dynamic rotor's (its trim and rest state, whatever ``P``'s options say)."""
+    return {**P, **DYNAMIC_STEADY_OPTIONS}
+
+
 def rotor_dynamic_state(vb, om, u, P, rho, wind=None):
     """The steady dynamic-rotor state ``r`` (:data:`ROTOR_DYNAMIC_STATES`) for a flight condition:
-    the inflow and flapping of :func:`rotor_state` with the steady inflow gradient (whatever
-    ``mr_inflow_gradient`` is in ``P``), where :func:`main_rotor_dynamics` is at rest."""
-    Pg = {**P, "mr_inflow_gradient": 1.0}
+    the inflow and flapping of :func:`rotor_state` with :data:`DYNAMIC_STEADY_OPTIONS` (the steady
+    inflow gradient with the moment forcing), where :func:`main_rotor_dynamics` is at rest."""
+    Pg = dynamic_steady_params(P)
     vb, om, u = fr.components(vb, "vb"), fr.components(om, "om"), fr.components(u, "u", 4)
-    z = rotor_state(vb, om, u, Pg, rho, wind)
+    a, lam, _, _, (l1s, l1c) = _main_rotor_steady(_local(vb, wind)["mr"], om, u, Pg, rho)
     kin = main_rotor.kinematics(_local(vb, wind)["mr"], om, Pg)
-    g = _inflow_gradient(kin, z[6], Pg)[0]
-    return ca.vertcat(kin.muz - z[6], *_gradient_harmonics(kin, g), z[1], z[2])
+    return ca.vertcat(kin.muz - lam, l1s, l1c, a[1], a[2])
 
 
 def _evaluate(vb, om, u, z, P, rho, wind=None, harmonics=None):

@@ -181,6 +181,10 @@ class Aero(_Strict):
                 if k in v and v[k] not in (0, 1):
                     raise At((k,), f"expected 0 or 1 (a model option: it chooses between equations; "
                                    f"twinlift/aero/data/uh60.yaml), got {show(v[k])}")
+            if v.get("mr_inflow_moments", 0) == 1 and v.get("mr_inflow_gradient", 0) == 0:
+                raise At(("mr_inflow_moments",), "1 needs mr_inflow_gradient: 1 (the moment forcing is part of the "
+                                                 "steady Pitt-Peters inflow that mr_inflow_gradient switches on; "
+                                                 "docs/uh60.md 11.7)")
         return v
 
 
@@ -542,6 +546,12 @@ class MissionFile(_Strict):
                      f"expected the default 'lagged' with system.rotor_model: dynamic (that plant's flapping "
                      f"is a state; the key chooses the quasi-steady plant's, Eq. 41 or 39), "
                      f"got {show(self.mission.plant_flapping)}")
+        if self.system.rotor_model == "dynamic":
+            for k in ("mr_inflow_gradient", "mr_inflow_moments"):
+                if self.system.aero.uh60.get(k, 1) == 0:
+                    raise At(("system", "aero", "uh60", k),
+                             f"expected 1 or no entry with system.rotor_model: dynamic (its Pitt-Peters inflow has the "
+                             f"skew and the moment forcing, and its trim their steady state; docs/uh60.md 11.7), got 0")
         for k, g in enumerate(self.atmosphere.gusts):
             if g.start_s > self.mission.end_time_s:
                 raise At(("atmosphere", "gusts", k, "start_s"),

@@ -120,8 +120,8 @@ def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str 
     for the trim's hold loop. options: the model options of the controller's model
     (system.Plant.options; None: run-time inputs). rotor_model: the plant's; against the
     dynamic rotor the design model is that plant's quasi-steady limit (the steady inflow
-    gradient, mr_inflow_gradient = 1, as its trim), not the uniform inflow a mission's data
-    may say: otherwise the controller would not hold the plant's own trim in forward flight.
+    gradient with the moment forcing, uh60.DYNAMIC_STEADY_OPTIONS, as its trim), not the uniform
+    inflow a mission's data may say: otherwise the controller would not hold the plant's own trim in forward flight.
     """
     if outputs not in OUTPUT_SETS:
         raise ValueError(f"outputs must be one of {OUTPUT_SETS}, got {outputs!r}")

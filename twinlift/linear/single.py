@@ -222,8 +222,9 @@ def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.
     mode : {"bank", "sideslip", "auto"}
         Trim mode passed to ``trim_wrench``.
     rotor_model : {"quasi_steady", "dynamic"}
-        :data:`ROTOR_MODELS`. The dynamic rotor's trim is the quasi-steady trim with the steady
-        inflow gradient (``mr_inflow_gradient = 1``, its steady state), with the rotor states of
+        :data:`ROTOR_MODELS`. The dynamic rotor's trim is the quasi-steady trim with its steady
+        state (the steady inflow gradient with the moment forcing,
+        :func:`twinlift.aero.uh60.dynamic_steady_params`), with the rotor states of
         :func:`twinlift.aero.uh60.rotor_dynamic_state`; the state is then
         :data:`DYNAMIC_STATE_NAMES` (use ``modes(A, lin.state_names, DYNAMIC_MODE_SCALE)``).
     """
@@ -234,7 +235,7 @@ def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.
     P = uh60.load_params() if P is None else P
     force_ned = tuple(map(float, force_ned))
     point_body = tuple(map(float, point_body))
-    P_trim = {**P, "mr_inflow_gradient": 1.0} if rotor_model == "dynamic" else P
+    P_trim = uh60.dynamic_steady_params(P) if rotor_model == "dynamic" else P
     if trim is None:
         trim = trim_wrench(P_trim, airspeed_kt=airspeed_kt, force_ned=force_ned, point_body=point_body, mode=mode)
     x0, u0 = trim_state(trim)

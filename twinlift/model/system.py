@@ -93,8 +93,9 @@ class Plant:
     #: "quasi_steady" (the paper's rotor, Eqs. 39-41) or "dynamic": each main rotor's
     #: Pitt-Peters inflow and tip-path plane as states (uh60.main_rotor_dynamics, carried in
     #: the step's s as "r"); the dynamic plant's steady state, and so its trim, is the
-    #: quasi-steady rotor with the steady inflow gradient (mr_inflow_gradient = 1), which its
-    #: quasi-steady functions (rotor_state, xdot, affine_qs: the trim's) therefore use
+    #: quasi-steady rotor with the steady inflow gradient and the moment forcing
+    #: (uh60.DYNAMIC_STEADY_OPTIONS), which its quasi-steady functions (rotor_state, xdot,
+    #: affine_qs: the trim's) therefore use
     rotor_model: str = "quasi_steady"
 
     def __post_init__(self):
@@ -127,7 +128,8 @@ class Plant:
         for n, v in self.options or ():
             b[_OPTION_INDEX[n]] = v
         if self.dynamic:  # the quasi-steady limit of the dynamic rotor
-            b[_OPTION_INDEX["mr_inflow_gradient"]] = 1.0
+            for n, v in uh60.DYNAMIC_STEADY_OPTIONS.items():
+                b[_OPTION_INDEX[n]] = v
         return b
 
     def check(self, a, what: str = "the aerodynamic data") -> None:
@@ -213,8 +215,8 @@ def rotor_dynamics_expr(x, u, r, a, rho, air):
 
 
 def rotor_rest_expr(x, u, a, rho, air):
-    """r (NR): the dynamic rotors' states at rest in the flight state (x, u) (the steady
-    inflow gradient's inflow and flapping, uh60.rotor_dynamic_state): the initial r of a run."""
+    """r (NR): the dynamic rotors' states at rest in the flight state (x, u) (the inflow and
+    flapping of their steady state, uh60.rotor_dynamic_state): the initial r of a run."""
     return ca.vertcat(*[uh60.rotor_dynamic_state(vb, om, un, P, rho, w)
                         for vb, om, un, P, w in _helicopters(x, u, a, air)])
 
