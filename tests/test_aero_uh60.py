@@ -1106,3 +1106,19 @@ def test_inflow_moments_need_the_gradient():
         uh60.load_params({"mr_inflow_moments": 1.0})
     Pm = uh60.load_params({"mr_inflow_moments": 1.0, "mr_inflow_gradient": 1.0})
     assert Pm["mr_inflow_moments"] == 1.0
+
+
+def test_the_moment_forced_wrench_is_affine_in_the_blade_angles_for_a_given_rotor_state():
+    """Paper Eq. 38 with the moment forcing: the quasi-steady wrench recovers the harmonics from
+    z alone (uh60._steady_harmonics_of), so for a given z it is affine in u (its Hessian in u is
+    structurally zero) and the harmonics it uses are those of the steady state z came from."""
+    Pm = uh60.dynamic_steady_params(P)
+    vb, om, u = ca.SX.sym("vb", 3), ca.SX.sym("om", 3), ca.SX.sym("u", 4)
+    z = ca.SX.sym("z", len(uh60.Z_NAMES))
+    w = ca.vertcat(*uh60.wrench(vb, om, u, z, Pm, RHO))
+    assert ca.jacobian(ca.jacobian(w, u), u).nnz() == 0
+    for vbn, omn, un, _ in _cases(4, 33):
+        a, lam, _, _, harm = uh60._main_rotor_steady(vbn, omn, un, Pm, RHO)
+        kin = main_rotor.kinematics(vbn, omn, Pm)
+        got = uh60._steady_harmonics_of(kin, [a[0], a[1], a[2]], lam, Pm, RHO)
+        np.testing.assert_allclose([float(g) for g in got], [float(h) for h in harm], rtol=1e-9, atol=1e-13)

@@ -106,14 +106,14 @@ def load_params(overrides: dict | None = None) -> dict:
     return P
 
 
-def _check_moments_option(P, where: str = "") -> None:
+def _check_moments_option(P) -> None:
     """ConfigError when ``mr_inflow_moments`` is 1 and ``mr_inflow_gradient`` 0 (plain numbers):
     the moment forcing is part of the Pitt-Peters steady state that the gradient option switches on,
     and alone it would be ignored."""
     m, g = P["mr_inflow_moments"], P["mr_inflow_gradient"]
     if _is_number(m, 1.0) and _is_number(g, 0.0):
-        raise ConfigError(f"{where}mr_inflow_moments: 1 needs mr_inflow_gradient: 1 (the moment forcing is part "
-                          f"of the steady Pitt-Peters inflow that mr_inflow_gradient switches on; docs/uh60.md 11.7)")
+        raise ConfigError("mr_inflow_moments: 1 needs mr_inflow_gradient: 1 (the moment forcing is part "
+                          "of the steady Pitt-Peters inflow that mr_inflow_gradient switches on; docs/uh60.md 11.7)")
 
 
 def flapping(z):
@@ -406,6 +406,7 @@ N_PP_NEWTON = 6
 
 def _pp_params(kin, P, kappa, skew, moments, ct0, ct1, cts=(0.0, 0.0), cm0=(0.0, 0.0), cm1=(0.0, 0.0),
                cms=((0.0, 0.0), (0.0, 0.0))):
+    """The parameter vector ``p`` of :func:`_pp_steady_function` (:data:`_PP_STEADY_PARAMS`)."""
     e2 = P["eps_inflow"] * P["eps_inflow"]
     return ca.vertcat(kin.mux, kin.muy, kin.muz, e2, kappa, skew, moments, ct0, ct1, cts[0], cts[1], cm0[0], cm0[1],
                       cm1[0], cm1[1], cms[0][0], cms[0][1], cms[1][0], cms[1][1])
@@ -520,24 +521,56 @@ def _full_steady_inflow(kin, kin_e, rd, rd_e, fs, a_c, a_l, ct0, ct1, u, P, B):
     return a, lam, rotor.profile_drag(ct, rd), ct, (s[0], s[1])
 
 
-def _steady_harmonics_of(kin, u, a, lam, P, rho):
-    """The steady harmonics with the moment forcing for a given rotor state (flapping ``a`` and
-    inflow ``lam`` of :func:`rotor_state`) and the blade angles ``u``: the first-harmonic rows of
-    :func:`_pp_steady_function` with the flapping held, linear in ``s`` and solved once. At the
-    controls of that rotor state they are :func:`_full_steady_inflow`'s (the same equations at
-    its solution); :func:`wrench` uses them when the harmonics are not states."""
+def _steady_harmonics_of(kin, a, lam, P, rho):
+    """The steady harmonics with the moment forcing of a rotor state (flapping ``a`` and inflow
+    ``lam`` of :func:`rotor_state`), from that state alone, so that :func:`wrench` stays affine in
+    the blade angles for a given ``z`` (paper Eq. 38) and its harmonics are lagged with the rest
+    of ``z`` (Eq. 41).
+
+    The flap equations' harmonic balance ``K a = f0 + fl lambda/B`` and the moments are affine in
+    the main rotor's blade angles ``(theta0, A1, B1)`` and in the harmonics ``s`` (hub rates), so
+    with ``a`` and ``lambda`` given, the balance (3 rows) and the first-harmonic rows of
+    Pitt-Peters (2, as :func:`_pp_steady_function`) are 5 linear equations for the blade angles
+    the state was computed with and its harmonics: the same solution as
+    :func:`_full_steady_inflow`'s. Their coefficients are the blade element at zero and unit blade
+    angles and harmonics."""
     rd = main_rotor.data(P, rho)
     B = P["mr_tip_loss"]
     kin_e, rd_e = _lift_rotor(kin, rd, B, P["mr_twist_deg"])
-    k_e = rd_e.lift_slope * rd_e.sigma / 2
-    ms = rotor.moment_system(kin_e, u[0], u[1], u[2], rd_e)
-    cm0 = _moment_coefficients(ms, a, lam / B, B, k_e)
-    f5 = B**5 * k_e
-    cms = [[f5 * ms.mr[i][k] for k in range(2)] for i in range(2)]
+    lam_e = lam / B
+
+    def parts(u, h):
+        k = _with_harmonics(kin_e, *h)
+        fs = rotor.flapping_system(k, u[0], u[1], u[2], rd_e)
+        return fs, fs.f0 + _gyroscopic_terms(rd_e.hs, *h), rotor.moment_system(k, u[0], u[1], u[2], rd_e).at(a, lam_e)
+    fs, f_base, m_base = parts((0.0, 0.0, 0.0), (0.0, 0.0))
+    cols_f, cols_m = [], []
+    for u, h in (((1.0, 0.0, 0.0), (0.0, 0.0)), ((0.0, 1.0, 0.0), (0.0, 0.0)), ((0.0, 0.0, 1.0), (0.0, 0.0)),
+                 ((0.0, 0.0, 0.0), (1.0, 0.0)), ((0.0, 0.0, 0.0), (0.0, 1.0))):
+        _, f, m = parts(u, h)
+        cols_f.append(f - f_base)
+        cols_m.append([m[i] - m_base[i] for i in range(2)])
+    # the balance: F_u u + F_s s = K a - fl lambda/B - f_base, so u = g - G s
+    Fu, Fs = ca.horzcat(*cols_f[:3]), ca.horzcat(*cols_f[3:])
+    rhs_f = ca.mtimes(fs.K, ca.vertcat(*a)) - fs.fl * lam_e - f_base
+    g, G = ca.solve(Fu, rhs_f), ca.solve(Fu, Fs)
+    # the rows: V_m (Li_j0 lambda_0 + Li_jk s_k) + C_j = 0, C = -B^5 k_e m (moments switched on):
+    # R_u u + R_s s = r, with u eliminated (R_u = 0 with the moments off, so the gradient's s exactly)
     on = P["mr_inflow_gradient"]
-    p = _pp_params(kin, P, 1.0, on, on * P["mr_inflow_moments"], 0.0, 0.0, cm0=cm0, cms=cms)
-    s = _pp_steady_function()(lam, p)[2]
-    return s[0], s[1]
+    mom = on * P["mr_inflow_moments"]
+    lam0 = kin.muz - lam
+    _, v_m, (d1, d2) = _pp_flow(kin.mux, kin.muy, lam, lam0, P["eps_inflow"] * P["eps_inflow"])
+    Li = _pp_inverse(on * d1, on * d2)
+    f5 = mom * (-(B**5) * rd_e.lift_slope * rd_e.sigma / 2)
+    A = [[0.0, 0.0], [0.0, 0.0]]
+    r = [0.0, 0.0]
+    for j in range(2):
+        Ru = [f5 * cols_m[k][j] for k in range(3)]
+        for k in range(2):
+            A[j][k] = v_m * Li[1 + j][1 + k] + f5 * cols_m[3 + k][j] - sum(Ru[i] * G[i, k] for i in range(3))
+        r[j] = -v_m * Li[1 + j][0] * lam0 - f5 * m_base[j] - sum(Ru[i] * g[i] for i in range(3))
+    det = A[0][0] * A[1][1] - A[0][1] * A[1][0]
+    return (A[1][1] * r[0] - A[0][1] * r[1]) / det, (A[0][0] * r[1] - A[1][0] * r[0]) / det
 
 
 def _tail_rotor_state(vb, om, u, P, rho):
@@ -588,7 +621,7 @@ def _main_rotor_body_loads(vb, om, u, a, lam, delta, P, rho, harmonics=None):
     kin = main_rotor.kinematics(vb, om, P)
     rd = main_rotor.data(P, rho)
     if harmonics is None and not (_is_off(P["mr_inflow_gradient"]) or _is_off(P["mr_inflow_moments"])):
-        harmonics = _steady_harmonics_of(kin, u, a, lam, P, rho)
+        harmonics = _steady_harmonics_of(kin, a, lam, P, rho)
     if harmonics is None:
         grad = _inflow_gradient(kin, lam, P)
         harmonics = None if grad is None else _gradient_harmonics(kin, grad[0])
