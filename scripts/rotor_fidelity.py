@@ -87,6 +87,8 @@ OPTIONS = (
     ("gradient and hs_k_mr = 2.0", {"mr_inflow_gradient": 1.0, "hs_k_mr": 2.0}),
     ("Table 4 set: gradient, GenHel stabilator tables, hs_k_mr = 2.0 (examples/paper_mission_table4_model.yaml)",
      TABLE4_SET),
+    ("Table 4 set with the moment forcing of the steady inflow (mr_inflow_moments = 1: the dynamic rotor's "
+     "steady state)", {**TABLE4_SET, "mr_inflow_moments": 1.0}),
 )
 QUICK_OPTIONS = (0, 2, 5, 9, 11, 16)
 FIG_OPTIONS = (0, 4, 5, 11, 16)  # curves in table4_options.png
@@ -298,6 +300,11 @@ def time_constants():
     rt = tail_rotor.data(P, rho)
     ct_tr = r.thrust_tr_lb / (rho * math.pi * rt.radius**2 * (rt.omega * rt.radius) ** 2)
     lam_tr = math.sqrt(ct_tr / 2)
+    # the dynamic rotor's rotor block (body held), with the moment forcing of Pitt-Peters
+    block = np.linalg.eigvals(lz.linearize(P, 0.0, rotor_model="dynamic").A[9:, 9:])
+    slow = max(block, key=lambda e: e.real)
+    fast = min((e for e in block if abs(e.imag) > 1e-9), key=lambda e: e.real)
+    k_eff = lam0 / (lam0 + a_sigma / 16)  # quasi-static cyclic inflow: Lock number times this
     rows = [
         ("C_T, lambda_0 = sqrt(C_T/2), a sigma, gamma, eps, P^2", "",
          f"{ct:.5f}, {lam0:.4f}, {a_sigma:.3f}, {gam:.3f}, {eps:.4f}, {p2:.4f}", "trim at 0 kt"),
@@ -308,11 +315,17 @@ def time_constants():
         ("Pitt-Peters uniform, uncorrected M11 = 8/(3 pi)", "M11/(4 lambda_0 Omega)", f"{8 / (3 * math.pi) / (4 * lam0 * om):.3f} s",
          "Pitt and Peters 1981 'uncorrected' value (MBDyn note)"),
         ("Pitt-Peters cyclic (lambda_1s, lambda_1c)", "M22/(lambda_0 Omega), M22 = 16/(45 pi)",
-         f"{m22 / (lam0 * om):.3f} s", "without the aerodynamic-moment feedback"),
+         f"{m22 / (lam0 * om):.3f} s", "without the aerodynamic-moment forcing"),
         ("tip-path plane, textbook", "16/(gamma Omega)", f"{16 / (gam * om):.3f} s", "eps = 0"),
         ("tip-path plane, this hinge offset", "2/(D Omega), D = (gamma/2) c4",
          f"{2 / (D * om):.3f} s", (f"c4 = (1-eps)^4/4 + eps (1-eps)^3/3 = {c4:.4f}; regressing root "
                                    f"{regress.real * om:.2f} {regress.imag * om:+.2f}i rad/s")),
+        ("tip-path plane with the moment forcing, cyclic inflow quasi-static", "tau_f (1 + a sigma/(16 lambda_0))",
+         f"{2 / (D * om) / k_eff:.3f} s", "effective Lock number gamma lambda_0/(lambda_0 + a sigma/16), central hinge"),
+        ("flapping with the cyclic inflow and its moment forcing (dynamic rotor, body held)",
+         "roots of uh60.main_rotor_dynamics",
+         f"{slow.real:.2f} {abs(slow.imag):+.2f}i and {fast.real:.2f} {abs(fast.imag):+.2f}i rad/s",
+         "the slow pair the flapping, the fast one the cyclic inflow (tests/hover_rotor_model.py agrees to 1 %)"),
         ("coning mode", "rotating root -D/2 +- i sqrt(P^2 - D^2/4)",
          f"zeta {D / (2 * math.sqrt(p2)):.2f}, {math.sqrt(p2) * om:.1f} rad/s", "oscillatory: keep a0 quasi-steady or second order"),
         ("tail-rotor inflow lag", "(4/(3 pi))/(Omega_T lambda_T)", f"{4 / (3 * math.pi) / (rt.omega * lam_tr):.3f} s",
@@ -321,7 +334,8 @@ def time_constants():
     return rows, {"CT": ct, "lambda0": lam0, "a_sigma": a_sigma, "gamma": gam, "eps": eps, "P2": p2, "dCT_dlambda": ct1,
                   "tau_pp0": m11 / (4 * lam0 * om), "tau_pp0_thrust": m11 / (om * (4 * lam0 + ct1)),
                   "tau_pp1": m22 / (lam0 * om), "tau_flap_textbook": 16 / (gam * om), "tau_flap_offset": 2 / (D * om),
-                  "tau_tr_inflow": 4 / (3 * math.pi) / (rt.omega * lam_tr)}
+                  "tau_tr_inflow": 4 / (3 * math.pi) / (rt.omega * lam_tr),
+                  "flap_root_with_moments": [slow.real, abs(slow.imag)], "cyclic_inflow_root_with_moments": [fast.real, abs(fast.imag)]}
 
 
 def constants_markdown(rows):
