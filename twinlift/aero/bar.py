@@ -18,11 +18,12 @@ from pathlib import Path
 
 import casadi as ca
 
+from .. import vocabulary
 from ..io import tables
 from .load import _components
 
 BAR_YAML = Path(__file__).resolve().parent / "data" / "bar.yaml"
-RESOURCE = "twinlift.aero:data/bar.yaml"
+RESOURCE = vocabulary.TABLES["bar"]
 
 __all__ = ["bar_params", "force", "wrench", "BAR_YAML"]
 

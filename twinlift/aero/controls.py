@@ -20,6 +20,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from .. import vocabulary
 from . import frames as fr
 
 
@@ -109,6 +110,7 @@ def collective_stick(theta0, P):
 
 def control_limits(P):
     """Blade-angle limits ``(lo, hi)`` (rad, numpy) of ``(theta0, A1s, B1s, theta0TR)``, paper Table 2."""
-    lo = np.array([P["theta0_min_deg"], -P["A1s_max_deg"], -P["B1s_max_deg"], P["theta0TR_min_deg"]], dtype=float)
-    hi = np.array([P["theta0_max_deg"], P["A1s_max_deg"], P["B1s_max_deg"], P["theta0TR_max_deg"]], dtype=float)
+    lim = vocabulary.blade_limits_deg(P)
+    lo = np.array([v[0] for v in lim.values()], dtype=float)
+    hi = np.array([v[1] for v in lim.values()], dtype=float)
     return lo * fr.DEG, hi * fr.DEG

@@ -37,11 +37,12 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from .. import vocabulary
 from ..io import tables
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 LOAD_YAML = DATA_DIR / "load.yaml"
-RESOURCE = "twinlift.aero:data/load.yaml"
+RESOURCE = vocabulary.TABLES["load"]
 
 __all__ = ["load_params", "wrench", "coefficients", "LOAD_YAML"]
 

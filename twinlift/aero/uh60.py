@@ -39,6 +39,7 @@ from pathlib import Path
 
 import casadi as ca
 
+from .. import vocabulary
 from ..io import tables
 from ..errors import ConfigError
 
@@ -47,13 +48,13 @@ from . import frames as fr
 from .controls import blade_to_stick, control_limits, mixing, pba_steady, stick_to_blade
 
 UH60_YAML = Path(__file__).resolve().parent / "data" / "uh60.yaml"
-RESOURCE = "twinlift.aero:data/uh60.yaml"
+RESOURCE = vocabulary.TABLES["uh60"]
 
-#: entries of data/uh60.yaml that choose between equations (0 or 1), not numbers: a plant's
-#: values of these are part of its structure (twinlift.model.system.Plant.options), folded into its
-#: compiled code like the cable model; changing one compiles once (docs/performance.md)
-MODEL_OPTIONS = ("tail_wake_model", "wake_far_field", "tr_coning_option", "kappa_in_inflow", "emp_resolution",
-                 "mr_inflow_gradient", "hs_surface_tables", "mr_inflow_moments")
+#: entries of data/uh60.yaml that choose between equations (0 or 1), not numbers: those marked
+#: ``option: true`` there (twinlift.vocabulary.model_options). A plant's values of these are part
+#: of its structure (twinlift.model.structure.Plant.options), folded into its compiled code like
+#: the cable model; changing one compiles once (docs/performance.md)
+MODEL_OPTIONS = vocabulary.model_options()
 
 #: the model options of the dynamic rotor's quasi-steady limit (its trim, its rest state, the
 #: controller's design model against it): the steady state of Pitt-Peters with its skew and its

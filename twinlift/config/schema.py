@@ -14,6 +14,11 @@ Units are in the key names (_s, _ft, _deg, _in, _kt, _fps, _slug_ft3). Heights a
 load height of 25 ft is z4 = -25 ft inside). Every check lives here (types, ranges,
 names, bridle geometry, segment order, sizes); twinlift.config.messages turns the first
 error into one line.
+
+Validating a mission file loads none of the physics (no CasADi; tests/test_structure.py):
+the words of the structural choices, the data tables' entry names, the model options and
+the parameters' ranges come from twinlift.vocabulary, the signal names from twinlift.signals,
+the defaults from the data files through twinlift.io.tables.
 """
 
 from __future__ import annotations
@@ -24,8 +29,10 @@ from typing import Annotated, Literal, Optional
 
 from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, field_validator, model_validator
 
-from .. import signals
+from .. import signals, vocabulary
 from ..errors import suggest
+from ..io import tables
+from ..vocabulary import Cables, ControllerRotor, Integrator, PlantFlapping, RotorModel
 from .messages import At
 from .yamlio import show
 
@@ -56,14 +63,13 @@ def _pair(v, what: str):
 # ---------------------------------------------------------------- parameter tables
 
 def check_param_values(v: dict) -> dict:
-    from ..model import params as mb_params
     names = signals.PARAMS
     for k, val in v.items():
         if k not in names:
             raise At((k,), f"unknown parameter{suggest(k, names)}; valid names: {', '.join(names)}")
-        lo, hi, _ = mb_params.rule(k)
+        lo, hi, _ = vocabulary.param_rule(k)
         if not lo <= val <= hi:
-            raise At((k,), f"{mb_params.range_text(k)}, got {show(val)}")
+            raise At((k,), f"{vocabulary.param_range_text(k)}, got {show(val)}")
     return v
 
 
@@ -77,11 +83,9 @@ def bridle(P: dict, loc: tuple):
                       f"{abs(l3 - l4):g} ft >= L = {L:g} ft")
 
 
-@functools.lru_cache(maxsize=None)
 def aero_names(which: str) -> tuple:
-    from ..aero import bar, load, uh60
-    table = {"uh60": uh60.describe_params, "load": load.load_params, "bar": bar.bar_params}[which]()
-    return tuple(table)
+    """The entry names of an aerodynamic data table ("uh60", "load" or "bar"), from the file."""
+    return vocabulary.entry_names(which)
 
 
 def _check_names(v: dict, valid, where: str) -> dict:
@@ -103,13 +107,12 @@ class Sas(_Strict):
     @field_validator("gains")
     @classmethod
     def _gains(cls, v):
-        from ..control.sas import GAIN_NAMES
-        from ..control.sas_gains import AUTHORITY_NAMES
-        names = list(GAIN_NAMES) + list(AUTHORITY_NAMES)
+        authority = vocabulary.entry_names("sas", "authority")  # sas.yaml's sections
+        names = list(vocabulary.entry_names("sas", "gains")) + list(authority)
         for k, val in v.items():
             if k not in names:
                 raise At((k,), f"unknown name{suggest(k, names)}; valid names: {', '.join(names)}")
-            if k in AUTHORITY_NAMES and val < 0:
+            if k in authority and val < 0:
                 raise At((k,), f"expected a number >= 0 (in), got {show(val)}")
         return v
 
@@ -133,11 +136,18 @@ LIMIT_RANGE_DEG = {"theta0": (-10.0, 45.0), "A1s": (-30.0, 30.0), "B1s": (-30.0,
                    "theta0TR": (-45.0, 45.0)}
 
 
+@functools.lru_cache(maxsize=1)
+def _uh60_limits_deg() -> dict:
+    # the runtime's limits are radians (twinlift.aero.controls.control_limits: deg * pi/180);
+    # these are those radians in degrees, as they were always given (29 deg is then
+    # 29.000000000000004), so that a mission with the default limits flies the same radians
+    lim = vocabulary.blade_limits_deg(tables.values(vocabulary.TABLES["uh60"]))
+    return {n: tuple(math.degrees(math.radians(float(v))) for v in lim[n]) for n in signals.CONTROL_NAMES}
+
+
 def default_limits_deg() -> dict:
     """Paper Table 2's blade-angle limits (deg), from twinlift/aero/data/uh60.yaml."""
-    from ..aero import uh60
-    lo, hi = uh60.control_limits(uh60.load_params())
-    return {n: (math.degrees(a), math.degrees(b)) for n, a, b in zip(signals.CONTROL_NAMES, lo, hi)}
+    return dict(_uh60_limits_deg())
 
 
 class Limits(_Strict):
@@ -176,8 +186,7 @@ class Aero(_Strict):
     def _names(cls, v, info):
         v = _check_names(v, aero_names(info.field_name), f"twinlift/aero/data/{info.field_name}.yaml")
         if info.field_name == "uh60":
-            from ..aero.uh60 import MODEL_OPTIONS
-            for k in MODEL_OPTIONS:
+            for k in vocabulary.model_options():
                 if k in v and v[k] not in (0, 1):
                     raise At((k,), f"expected 0 or 1 (a model option: it chooses between equations; "
                                    f"twinlift/aero/data/uh60.yaml), got {show(v[k])}")
@@ -189,8 +198,8 @@ class Aero(_Strict):
 
 
 class System(_Strict):
-    cables: Literal["inelastic", "elastic"] = "inelastic"
-    rotor_model: Literal["quasi_steady", "dynamic"] = "quasi_steady"
+    cables: Cables = "inelastic"
+    rotor_model: RotorModel = "quasi_steady"
     air_density_slug_ft3: Number = 0.0023769
     parameters: dict[str, Number] = Field(default_factory=dict)
     aero: Aero = Field(default_factory=Aero)
@@ -454,9 +463,9 @@ class FlightPlan(_Strict):
 
     end_time_s: Number = Field(112.0, gt=0)
     time_step_s: Number = Field(0.0125, gt=0, le=0.1)
-    integrator: Literal["paper", "rk4"] = "paper"
-    plant_flapping: Literal["lagged", "physical"] = "lagged"
-    controller_rotor: Literal["quasi_steady", "frozen"] = "quasi_steady"
+    integrator: Integrator = "paper"
+    plant_flapping: PlantFlapping = "lagged"
+    controller_rotor: ControllerRotor = "quasi_steady"
     gains: Gains = Field(default_factory=Gains)
     # parameters the controller's model assumes where they differ from the plant's
     # (model-uncertainty studies; e.g. {m4: 808} for a load 10 % heavier than modelled)
@@ -565,7 +574,6 @@ TOP_KEYS = tuple(MissionFile.model_fields)
 
 def merged_parameters(cfg: MissionFile) -> dict:
     """The multibody parameters of the plant: defaults with system.parameters applied."""
-    from ..model import params as mb_params
-    P = mb_params.defaults()
+    P = tables.values(vocabulary.TABLES["parameters"])  # twinlift.model.params.defaults()
     P.update(cfg.system.parameters)
     return P

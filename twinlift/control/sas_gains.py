@@ -17,11 +17,12 @@ import functools
 
 import numpy as np
 
+from .. import vocabulary
 from ..io import tables
 from ..errors import UnknownNameError, suggest
 from .sas import GAIN_NAMES
 
-RESOURCE = "twinlift:data/sas.yaml"
+RESOURCE = vocabulary.TABLES["sas"]
 AUTHORITY_NAMES = ("authority_c", "authority_e", "authority_a", "authority_p")
 """Authority entries of ``sas.yaml`` (+- in), channels ``(delta_c, delta_e, delta_a, delta_p)``."""
 TARGET_NAMES = ("tau_w", "tau_q", "omega_theta", "tau_p", "omega_phi", "tau_r")

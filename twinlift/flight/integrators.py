@@ -22,12 +22,14 @@ from __future__ import annotations
 
 import casadi as ca
 
-SCHEMES = ("paper", "rk4")
+from .. import vocabulary
 
 
-def step(kin, acc, x1, x2, dt, scheme: str):
-    """One step of `scheme`; kin and acc are callables on CasADi expressions."""
-    if scheme == "paper":
+def step(kin, acc, x1, x2, dt, integrator: str):
+    """One step of `integrator` (twinlift.vocabulary.INTEGRATORS); kin and acc are callables
+    on CasADi expressions."""
+    vocabulary.check("integrator", integrator, vocabulary.INTEGRATORS)
+    if integrator == "paper":
         v0 = kin(x1, x2)
         a0 = acc(x1, x2, 0.0)
         x2p = x2 + dt * a0
@@ -36,7 +38,7 @@ def step(kin, acc, x1, x2, dt, scheme: str):
         x2n = x2 + dt / 2 * (a0 + a1)
         x1n = x1 + dt / 2 * (v0 + kin(x1p, x2n))
         return x1n, x2n
-    if scheme == "rk4":
+    if integrator == "rk4":
         k1x, k1v = kin(x1, x2), acc(x1, x2, 0.0)
         a1, b1 = x1 + dt / 2 * k1x, x2 + dt / 2 * k1v
         k2x, k2v = kin(a1, b1), acc(a1, b1, 0.5)
@@ -46,10 +48,10 @@ def step(kin, acc, x1, x2, dt, scheme: str):
         k4x, k4v = kin(a3, b3), acc(a3, b3, 1.0)
         return (x1 + dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x),
                 x2 + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v))
-    raise ValueError(f"integrator must be one of {SCHEMES}, got {scheme!r}")
+    raise NotImplementedError(f"integrator {integrator!r}: in the vocabulary but without a scheme here")
 
 
-def free_flight_stepper(cables: str, scheme: str = "rk4", project: bool = False):
+def free_flight_stepper(cables: str, integrator: str = "rk4", project: bool = False):
     """CasADi Function (x, w, p, dt) -> x_next for the bare multibody model, w held."""
     from ..model import equations, params
 
@@ -65,8 +67,8 @@ def free_flight_stepper(cables: str, scheme: str = "rk4", project: bool = False)
     def acc(a, b, tau):
         return equations.accelerations(ca.vertcat(a, b), w, p, cables)[0]
 
-    x1n, x2n = step(kin, acc, x[:equations.NX1], x[equations.NX1:], dt, scheme)
+    x1n, x2n = step(kin, acc, x[:equations.NX1], x[equations.NX1:], dt, integrator)
     xn = ca.vertcat(x1n, x2n)
     if project:
         xn = equations.project_expr(xn, p)
-    return ca.Function(f"step_{cables}_{scheme}", [x, w, p, dt], [xn], ["x", "w", "p", "dt"], ["x_next"])
+    return ca.Function(f"step_{cables}_{integrator}", [x, w, p, dt], [xn], ["x", "w", "p", "dt"], ["x_next"])

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from .. import vocabulary
 from ..aero import frames as fr
 
 from ..control import sas as sas_law
@@ -45,10 +46,10 @@ from ..flight.trim_single import TrimResult, trim_wrench
 
 STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
 """State order of the linear model (ft/s, rad/s, rad)."""
-ROTOR_MODELS = ("quasi_steady", "dynamic")
+ROTOR_MODELS = vocabulary.ROTOR_MODELS
 """``quasi_steady``: the rotor of :func:`twinlift.aero.uh60.rotor_state`; ``dynamic``: the main
 rotor's Pitt-Peters inflow and tip-path-plane flapping as states
-(:func:`twinlift.aero.uh60.main_rotor_dynamics`)."""
+(:func:`twinlift.aero.uh60.main_rotor_dynamics`); the words of twinlift.vocabulary."""
 DYNAMIC_STATE_NAMES = STATE_NAMES + uh60.ROTOR_DYNAMIC_STATES
 """State order with the dynamic rotor: then (lambda0, lambda1s, lambda1c) (-, + down) and (a1, b1) (rad)."""
 STATE_UNITS = ("ft/s", "ft/s", "ft/s", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad")
@@ -109,8 +110,7 @@ def helicopter_rhs(x, u, P, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0
     ``rotor_model="dynamic"``: ``x`` has 14 entries (:data:`DYNAMIC_STATE_NAMES`), the last five
     the main rotor's states, whose derivatives follow the body's.
     """
-    if rotor_model not in ROTOR_MODELS:
-        raise ValueError(f"rotor_model must be one of {ROTOR_MODELS}, got {rotor_model!r}")
+    vocabulary.check("rotor_model", rotor_model, ROTOR_MODELS)
     rho = P["rho"]
     vb = [x[0], x[1], x[2]]
     om = [x[3], x[4], x[5]]
@@ -230,8 +230,7 @@ def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.
     """
     if inputs not in ("blade", "stick"):
         raise ValueError(f"inputs must be 'blade' or 'stick', got {inputs!r}")
-    if rotor_model not in ROTOR_MODELS:
-        raise ValueError(f"rotor_model must be one of {ROTOR_MODELS}, got {rotor_model!r}")
+    vocabulary.check("rotor_model", rotor_model, ROTOR_MODELS)
     P = uh60.load_params() if P is None else P
     force_ned = tuple(map(float, force_ned))
     point_body = tuple(map(float, point_body))

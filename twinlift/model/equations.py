@@ -24,19 +24,18 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from .. import artifacts
+from .. import artifacts, vocabulary
 from . import params as _params
 from ..errors import ConfigError
 
 NX1 = 24
 NX = 48
 NW = 24
-CABLE_MODELS = ("inelastic", "elastic")
+CABLE_MODELS = vocabulary.CABLES
 
 
 def _check_cables(cables: str) -> None:
-    if cables not in CABLE_MODELS:
-        raise ConfigError(f"cables: expected one of {', '.join(CABLE_MODELS)}, got {cables!r}")
+    vocabulary.check("cables", cables, CABLE_MODELS)
 
 
 def as_vector(name: str, value, size: int) -> np.ndarray:

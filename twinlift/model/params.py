@@ -11,11 +11,11 @@ from typing import Mapping
 
 import numpy as np
 
-from .. import signals
+from .. import signals, vocabulary
 from ..io import tables
 from ..errors import UnknownNameError, suggest
 
-RESOURCE = "twinlift:data/parameters.yaml"
+RESOURCE = vocabulary.TABLES["parameters"]
 ELASTIC_ONLY = signals.ELASTIC_ONLY
 
 
@@ -33,40 +33,11 @@ def names() -> list[str]:
     return list(signals.PARAMS)
 
 
-#: where each parameter may lie: outside these ranges the model has no meaning (a massless
-#: load, a 1e300-ft attachment offset) and the trim or the flight would fail in ways that
-#: do not name the input. Engineering choices, far wider than any real twin lift.
-RANGES = {
-    "m": (1.0, 1e5, "slug: a 32-lb to a 3.2-million-lb body"),
-    "I": (1.0, 1e8, "slug ft^2"),
-    "Ixz": (-1e7, 1e7, "slug ft^2"),
-    "h": (0.0, 100.0, "ft"),
-    "L": (1.0, 1000.0, "ft"),
-    "l": (0.0, 200.0, "ft"),
-    "lc": (1.0, 1000.0, "ft: a cable"),
-    "k": (0.0, 1e10, "lb/ft"),
-    "c": (0.0, 1e8, "lb s/ft"),
-    "g": (0.0, 100.0, "ft/s^2: 0 for studies without gravity"),
-}
-
-
-def _range_of(name: str):
-    if name.startswith("Ixz"):
-        return RANGES["Ixz"]
-    if name[:1] == "I":
-        return RANGES["I"]
-    if name in ("h1", "h2"):
-        return RANGES["h"]
-    if name in ("L", "l", "g"):
-        return RANGES[name]
-    if name[:1] == "l" and name[1:].isdigit():
-        return RANGES["lc"]
-    return RANGES[name[:1]]
-
-
-def rule(name: str):
-    """The range (lo, hi, words) a parameter must lie in (RANGES)."""
-    return _range_of(name)
+#: where each parameter may lie, and the rule that picks a parameter's family: defined in
+#: twinlift.vocabulary (light: the mission file's schema checks them without the model)
+RANGES = vocabulary.PARAM_RANGES
+rule = vocabulary.param_rule
+range_text = vocabulary.param_range_text
 
 
 def check(name: str, value) -> float:
@@ -82,11 +53,6 @@ def check(name: str, value) -> float:
     if not (np.isfinite(v) and lo <= v <= hi):
         raise ConfigError(f"parameter {name}: {range_text(name)}, got {v:g}")
     return v
-
-
-def range_text(name: str) -> str:
-    lo, hi, words = rule(name)
-    return f"expected a number from {lo:g} to {hi:g} ({words})"
 
 
 def vector(params: Mapping[str, float], cables: str = "inelastic") -> np.ndarray:
