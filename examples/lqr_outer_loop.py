@@ -85,10 +85,8 @@ def lqr_step(setup, lin, K, keep, ii):
     """CasADi step (x, u_prev, xi, x_ref, y_ref) -> (x_next, u, xi_next, T) of the plant under
     the LQR (the SAS inside, controls clipped)."""
     op = lin.op
-    plant = setup.plant
-    m = setup.cfg.mission
-    first = simulate.plant_first_stage(plant, m.plant_flapping)
-    rest = simulate.plant_rest(plant, m.integrator, m.plant_flapping)
+    first = simulate.plant_first_stage(setup.structure)  # the mission's plant, flapping, integrator
+    rest = simulate.plant_rest(setup.structure)
     sas_f = linear.sas_function(op)
     n = len(keep)
     Lk = lin.basis.L[[i for i in keep if i < lin.basis.n]]
@@ -98,7 +96,7 @@ def lqr_step(setup, lin, K, keep, ii):
     lo, hi = setup.limits
     u = sas_f(x) - ca.mtimes(ca.DM(Kq), ca.mtimes(ca.DM(Lk), x - xr)) - ca.mtimes(ca.DM(Kxi), xi)
     u = ca.fmin(ca.fmax(u, np.r_[lo, lo]), np.r_[hi, hi])
-    p, a, rho, dt = setup.p, setup.a, setup.rho, setup.dt
+    p, a, rho, dt = setup.plant_parameters, setup.plant_aero, setup.rho, setup.dt
     x2d0, T, *_ = first(x, u, up, op.air_plant, p, a, rho)
     xn, _ = rest(x, u, up, op.air_plant, p, a, rho, dt, x2d0)
     y = model.fn("outputs")(x[:signals.NX1])

@@ -214,8 +214,9 @@ def section_numbers(args, R):
     from twinlift.flight import fly, mission, simulate
     m = tl.Mission.from_yaml(MISSION, shortened(end))
     setup = m.prepare()
-    parts = simulate.step_parts(setup.plant)
-    consts = {"p": setup.p, "pc": setup.pc, "a": setup.a, "ac": setup.ac}
+    parts = simulate.step_parts(setup.structure)
+    consts = {n: getattr(setup, n)
+              for n in ("plant_parameters", "controller_parameters", "plant_aero", "controller_aero")}
 
     def folded_parts():
         fns = []
@@ -225,9 +226,9 @@ def section_numbers(args, R):
             fns.append(ca.Function(f.name() + "_folded", ins, f.call(args_), f.name_in(), f.name_out()))
         return fns
     name = "benchmark_folded_step"
-    folded = compiled.compile_cached(name, "folded:" + json.dumps([list(map(float, setup.a[:5]))]),
+    folded = compiled.compile_cached(name, "folded:" + json.dumps([list(map(float, setup.plant_aero[:5]))]),
                                      lambda: compiled.Parts(folded_parts(), lambda p: _rename(parts.glue(p), name)))
-    setup_f = mission.Setup(**{**setup.__dict__, "stepper": simulate.Stepper(setup.plant, step=folded)})
+    setup_f = mission.Setup(**{**setup.__dict__, "stepper": simulate.Stepper(setup.structure, step=folded)})
     # interleaved pairs, the order alternating: on a shared machine the two flights of a pair
     # meet about the same load, so the median of the pairs' ratios is the steadier figure
     t_in, t_f = [], []

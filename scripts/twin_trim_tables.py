@@ -28,7 +28,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from twinlift.model import params, system  # noqa: E402
+from twinlift.model import params  # noqa: E402
+from twinlift.model.structure import Structure  # noqa: E402
 from twinlift.analysis import references  # noqa: E402
 from twinlift.flight import settle, trim  # noqa: E402
 
@@ -51,7 +52,7 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true",
                     help="three sensitivity cases; settle for 120 s instead of up to 1500 s")
     args = ap.parse_args(argv)
-    plant = system.Plant()
+    plant = Structure()  # the paper's
     P = params.defaults()
     print("## Table 2 side by side (deg; both helicopters trim alike)\n")
     print("| h (ft) | | " + " | ".join(["phi", "theta", "theta0", "B1s", "A1s", "theta0TR"]) + " |")

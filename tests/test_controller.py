@@ -9,6 +9,7 @@ from twinlift.control import commands, feedback, gains
 from twinlift.flight import simulate, trim
 from twinlift import model, signals
 from twinlift.model import params, system
+from twinlift.model.structure import Structure
 from twinlift.aero import uh60
 
 RHO = 0.0023769
@@ -18,12 +19,12 @@ AIR = system.still_air()
 
 @pytest.fixture(scope="module")
 def setup():
-    plant = system.Plant()
+    structure = Structure()
     P = params.defaults()
-    tr = trim.trim(plant, P, RHO)
+    tr = trim.trim(structure, P, RHO)
     lo, hi = uh60.control_limits(uh60.load_params())
     c = gains.control_vector(tr, limits=(lo - 1.0, hi + 1.0))  # no clipping here
-    return plant, P, tr, c
+    return structure, P, tr, c
 
 
 def law_outputs(law, x, u_prev, cmd, p, c):
@@ -78,10 +79,10 @@ def _central(f_x2dot, x, h, n):
 def test_D_and_fstar_against_finite_differences_frozen(setup, seed):
     """Eq. 52 with the rotor state frozen (Eq. 41): y'' = f* + D u_out, checked against
     finite differences of y along the plant's motion with that u and z."""
-    plant, P, tr, c = setup
+    structure, P, tr, c = setup
     p = params.vector(P)
-    law = simulate.control_law("frozen")
-    f = system.functions(plant)
+    law = simulate.control_law(Structure(controller_rotor="frozen"))
+    f = system.functions(structure)
     x = perturbed(tr, seed)
     u_prev = tr.u + np.random.default_rng(seed).normal(size=8) * 0.01
     o = law_outputs(law, x, u_prev, command(tr, seed), p, c)
@@ -98,10 +99,10 @@ def test_D_and_fstar_against_finite_differences_frozen(setup, seed):
 def test_D_and_fstar_quasi_steady_match_the_physical_plant(setup):
     """The default design linearizes Eq. 38 + Eq. 39 about u_prev; at u = u_prev its
     prediction is the physical plant's output acceleration."""
-    plant, P, tr, c = setup
+    structure, P, tr, c = setup
     p = params.vector(P)
-    law = simulate.control_law("quasi_steady")
-    f = system.functions(plant)
+    law = simulate.control_law(Structure(controller_rotor="quasi_steady"))
+    f = system.functions(structure)
     x = perturbed(tr, 5)
     u_prev = tr.u.copy()
     for _ in range(30):  # the controller's fixed point u = u_prev
@@ -141,9 +142,9 @@ def test_least_squares_is_eq57(setup):
 def test_outer_loop_cancels_the_sas_when_D_has_full_rank(setup):
     """With rank(D) = 8, u = u_in + D+ (v - f0* - D u_in) = D+ (v - f0*): the applied
     control does not depend on the SAS gains (docs/controller.md)."""
-    plant, P, tr, c = setup
+    structure, P, tr, c = setup
     p = params.vector(P)
-    law = simulate.control_law("quasi_steady")
+    law = simulate.control_law(Structure(controller_rotor="quasi_steady"))
     x = perturbed(tr, 9)
     cmd = command(tr, 9)
     c_off = c.copy()
@@ -155,9 +156,9 @@ def test_outer_loop_cancels_the_sas_when_D_has_full_rank(setup):
 
 
 def test_controls_are_clipped_and_flagged(setup):
-    plant, P, tr, c = setup
+    structure, P, tr, c = setup
     p = params.vector(P)
-    law = simulate.control_law("quasi_steady")
+    law = simulate.control_law(Structure(controller_rotor="quasi_steady"))
     tight = c.copy()
     tight[signals.CTRL.slice("u_min")] = tr.u - 1e-4
     tight[signals.CTRL.slice("u_max")] = tr.u + 1e-4

@@ -205,11 +205,11 @@ def step_lin(setup):
 def _fly_step(setup, x0, K_=K):
     from twinlift import signals
     from twinlift.flight import simulate
-    s0 = simulate.carried_state(setup.plant, x0, setup.trim.u, setup.a, setup.rho)
+    s0 = simulate.carried_state(setup.structure, x0, setup.trim.u, setup.plant_aero, setup.rho)
     from twinlift import linear
     cmd = linear.operating_point(setup).cmd
     cmds = np.repeat(cmd[:, None], K_, axis=1)
-    S, OUT = setup.stepper.run_steps(s0, cmds, np.zeros((signals.AIR.size, K_)), *setup.constants())
+    S, OUT = setup.stepper.run_steps(s0, cmds, np.zeros((signals.AIR.size, K_)), setup.constants())
     out = signals.STEP_OUT.split(OUT)
     return np.vstack([out["y"], out["T"]])
 
@@ -222,7 +222,7 @@ def test_compiled_step_matches_its_linearization(setup, step_lin, lins):
     takes damping from the 2.8 rad/s pitch modes: docs/modes.md)."""
     from twinlift import linear, model
     lin = lins["outer"]
-    x0 = model.project(setup.trim.x + _perturbation(lin, 0.1), setup.P)
+    x0 = model.project(setup.trim.x + _perturbation(lin, 0.1), setup.mission.parameters)
     Y = _fly_step(setup, x0)
     dY = Y - lin.y0[:, None]
     n = step_lin.basis.n
@@ -493,7 +493,8 @@ def test_the_controller_holds_the_dynamic_rotors_forward_flight_trim():
     args = (op.x0, op.u0, np.zeros(14), op.cmd, op.air_controller, op.pc, op.a, op.rho, op.ctrl)
     u = np.array(linear.law_function(op)(op.x0, op.u0, np.zeros(14))).ravel()
     assert np.abs(u - op.u0).max() < 1e-9
-    uniform = np.array(simulate.control_law(op.design, "paper")(*args)[0]).ravel()
+    from twinlift.model.structure import Structure  # the quasi-steady rotor's design model
+    uniform = np.array(simulate.control_law(Structure(controller_rotor=op.controller_rotor))(*args)[0]).ravel()
     assert np.abs(uniform - op.u0).max() > 1e-3
 
 def test_the_nonlinear_loop_check_refuses_the_dynamic_rotor(dynamic):

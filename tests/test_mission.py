@@ -231,7 +231,7 @@ def test_the_compiled_step_computes_its_run_constants_from_the_runs_data(lift_mi
     loss; kappa; another load mass). Stale or misplaced run constants would change the flight."""
     setup = lift_mission.with_overrides({**sets, "mission.end_time_s": 6.0}).prepare()
     assert setup.stepper.par is not None and setup.stepper.par.size1_out(0) > 500
-    vm = mission.Setup(**{**setup.__dict__, "stepper": simulate.Stepper(setup.plant, jit=False)})
+    vm = mission.Setup(**{**setup.__dict__, "stepper": simulate.Stepper(setup.structure, jit=False)})
     assert vm.stepper.par is None
     a, b = fly.fly(setup), fly.fly(vm)
     assert a.complete and b.complete and a.steps == b.steps == 480
@@ -406,7 +406,7 @@ def test_the_dynamic_rotor_plant_starts_at_rest_in_the_trim():
         m = Mission.from_yaml(EX / "paper_mission.yaml", [f"system.rotor_model={rm}", "mission.segments=[]",
                                                           "mission.end_time_s=2"])
         setup = m.prepare(jit=False)
-        assert setup.plant.dynamic == (rm == "dynamic")
+        assert setup.structure.plant.dynamic == (rm == "dynamic")
         flight = fly.fly(setup)
         assert flight.complete
         cols = list(results.columns())
@@ -414,11 +414,10 @@ def test_the_dynamic_rotor_plant_starts_at_rest_in_the_trim():
             k = cols.index(c)
             assert np.abs(flight.data[:, k] - flight.data[0, k]).max() < 1e-9, (rm, c)
     from twinlift import signals
-    from twinlift.model import system
-    s0 = simulate.carried_state(setup.plant, setup.trim.x, setup.trim.u, setup.a, setup.rho)
+    s0 = simulate.carried_state(setup.structure, setup.trim.x, setup.trim.u, setup.plant_aero, setup.rho)
     assert not np.any(s0[signals.CARRIED.slice("r")])
-    dyn = system.Plant.of("inelastic", setup.a, "dynamic")
-    s1 = simulate.carried_state(dyn, setup.trim.x, setup.trim.u, setup.a, setup.rho)
+    dyn = setup.structure.replace(rotor_model="dynamic")
+    s1 = simulate.carried_state(dyn, setup.trim.x, setup.trim.u, setup.plant_aero, setup.rho)
     r = signals.CARRIED.unpack(s1)["r"]
     # momentum theory: lambda_0 grows as sqrt(T), from 0.0538 at 16,400 lb (docs/uh60.md 11.7) to the
     # loaded hover's thrust, about 16,400 + 12,300 lb (paper Table 2's cable force)

@@ -289,11 +289,11 @@ def test_6_absurd_parameters_are_refused_before_the_trim(tmp_path, item):
 
 def test_6_a_non_finite_trim_is_a_trim_error_and_json_is_strict():
     from twinlift.io import results
-    from twinlift.model import system
+    from twinlift.model.structure import Structure
     from twinlift.flight import trim
     from twinlift.errors import TrimError
     with pytest.raises(TrimError, match="not finite") as err:  # below the validated range
-        trim.trim(system.Plant(), params.defaults(), 1e-300)
+        trim.trim(Structure(), params.defaults(), 1e-300)
     assert "\n" not in str(err.value)
     text = results.json_text({"residual": float("nan"), "T": [float("inf"), 1.0]}, indent=None)
     assert json.loads(text) == {"residual": None, "T": [None, 1.0]} and "NaN" not in text

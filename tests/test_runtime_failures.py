@@ -153,7 +153,7 @@ def test_non_finite_state(tmp_path):
     from twinlift.flight.fly import fly as fly_setup
     from twinlift import signals
     setup = _prepared(HOLD, tmp_path)
-    setup.p[signals.PARAMS.index("Ixx4")] = 1e-30
+    setup.plant_parameters[signals.PARAMS.index("Ixx4")] = 1e-30
     flight = fly_setup(setup)
     assert not flight.complete and flight.failure.kind == "non_finite"
     assert re.fullmatch(r"non-finite state or control \(the closed loop diverged\): .+", flight.failure.cause)
@@ -168,7 +168,7 @@ def test_non_finite_D_of_the_controller_model(tmp_path):
     from twinlift.flight.fly import fly as fly_setup
     from twinlift import signals
     setup = _prepared(HOLD, tmp_path)
-    setup.pc[signals.PARAMS.index("m1")] = 1e-308
+    setup.controller_parameters[signals.PARAMS.index("m1")] = 1e-308
     flight = fly_setup(setup)
     assert flight.failure.kind == "non_finite" and flight.failure.cause.endswith("D")
 
@@ -228,11 +228,12 @@ def test_trim_failure_reports_and_writes_nothing(tmp_path, monkeypatch, capsys):
 def test_unconverged_trim_reports_each_residual():
     """A trim that does not converge (air 1e-9 slug/ft^3: no lift at any pitch) names the
     residual of each of its twelve equations."""
-    from twinlift.model import params, system
+    from twinlift.model import params
+    from twinlift.model.structure import Structure
     from twinlift.flight import trim
     from twinlift.errors import TrimError
     with pytest.raises(TrimError) as err:
-        trim.trim(system.Plant(), params.defaults(), 1e-9)
+        trim.trim(Structure(), params.defaults(), 1e-9)
     res = next(ln for ln in err.value.report().splitlines() if ln.startswith("  residual of each equation"))
     for eq in ("xdd1", "ydd1", "zdd1", "pd1", "qd1", "rd1", "xdd2", "ydd2", "zdd2", "pd2", "qd2", "rd2"):
         assert re.search(rf"\b{eq} = \S+", res), eq

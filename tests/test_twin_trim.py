@@ -10,6 +10,7 @@ import pytest
 
 from twinlift import model
 from twinlift.model import geometry, params, system
+from twinlift.model.structure import Plant, Structure
 from twinlift.analysis import references
 from twinlift.flight import settle, trim
 from twinlift.cli import trim as trim_cli
@@ -25,7 +26,8 @@ TOL = dict(phi=0.5, theta=0.5, theta0=1.0, B1s=1.0, A1s=1.0, theta0TR=2.0)
 
 @pytest.fixture(scope="module")
 def plant():
-    return system.Plant()
+    """The paper's structure (twinlift.model.structure.Structure)."""
+    return Structure()
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +69,7 @@ def test_trim_statics_and_residual(trims, P, h):
 
 
 def test_elastic_trim_hangs_at_rest(P):
-    t = trim.trim(system.Plant(cables="elastic"), P, RHO)
+    t = trim.trim(Structure(Plant(cables="elastic")), P, RHO)
     assert t.residual < 1e-8
     geo = trim.loaded_lengths(P, "elastic")
     np.testing.assert_allclose(t.T, geometry.static_tensions(geo), rtol=1e-9)

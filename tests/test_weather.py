@@ -13,6 +13,7 @@ from conftest import EX
 from twinlift import Mission, compiled, signals
 from twinlift.air import atmosphere
 from twinlift.model import system
+from twinlift.model.structure import Plant, Structure
 from twinlift.flight import trim
 from twinlift.aero.frames import KT
 from twinlift.flight.trim_single import trim_single
@@ -74,9 +75,9 @@ def test_the_steady_trim_in_still_air_is_the_eq59_trim():
     """Two formulations: the steady-flight solver (free cable angles, parallel cables) at
     zero wind and speed must land on the paper's Eq. 59 trim."""
     from twinlift.model import params
-    plant, P = system.Plant(), params.defaults()
-    base = trim.trim(plant, P, 0.0023769)
-    steady = trim._trim_steady(plant, P, 0.0023769, (0.0, 0.0, 0.0), -math.pi / 4, None, system.aero_vector(),
+    structure, P = Structure(), params.defaults()
+    base = trim.trim(structure, P, 0.0023769)
+    steady = trim._trim_steady(structure.plant, P, 0.0023769, (0.0, 0.0, 0.0), -math.pi / 4, None, system.aero_vector(),
                                system.still_air(), np.zeros(3), (0.0, 0.0), base)
     np.testing.assert_allclose(steady.u, base.u, atol=1e-9)
     np.testing.assert_allclose(steady.attitudes, base.attitudes, atol=1e-9)
@@ -187,18 +188,18 @@ def _option(a, name, value):
 
 def test_a_plant_folds_its_model_options_and_gives_the_general_plants_values():
     """The model options (uh60.MODEL_OPTIONS) choose between equations; a plant folds its own
-    values (system.Plant.of). Second formulation: the general plant, with every option a
+    values (structure.Plant.of). Second formulation: the general plant, with every option a
     run-time input, at the same data: the same rotor state and wrench, for the defaults and
     with each option flipped (mr_kappa 1.15, so that kappa_in_inflow matters)."""
     from twinlift.aero import uh60
     m = Mission.from_yaml(EX / "paper_mission.yaml")
     tr = m.trim()
     rng = np.random.default_rng(5)
-    general = system.functions(system.Plant("inelastic"))
+    general = system.functions(Plant("inelastic"))
     base = _option(system.aero_vector(), "mr_kappa", 1.15)
     for flip in (None, *uh60.MODEL_OPTIONS):
         a = base if flip is None else _option(base, flip, 1.0 - base[system.AERO.names.index(flip)])
-        plant = system.Plant.of("inelastic", a)
+        plant = Plant.of("inelastic", a)
         assert plant.options is not None and dict(plant.options) == {
             n: a[system.AERO.names.index(n)] for n in uh60.MODEL_OPTIONS}
         f = system.functions(plant)
@@ -215,10 +216,10 @@ def test_a_plant_folds_its_model_options_and_gives_the_general_plants_values():
 
 def test_a_model_option_is_in_the_plants_key_a_coefficient_is_not():
     a = system.aero_vector()
-    key = system.Plant.of("inelastic", a).key()
-    assert system.Plant.of("inelastic", _option(a, "mr_lift_slope", 6.1)).key() == key
-    assert system.Plant.of("inelastic", _option(a, "tail_wake_model", 1.0)).key() != key
-    assert system.Plant("inelastic").key() == "cables=inelastic"   # the general plant: options as inputs
+    key = Plant.of("inelastic", a).key()
+    assert Plant.of("inelastic", _option(a, "mr_lift_slope", 6.1)).key() == key
+    assert Plant.of("inelastic", _option(a, "tail_wake_model", 1.0)).key() != key
+    assert Plant("inelastic").key() == "cables=inelastic"   # the general plant: options as inputs
 
 
 def test_a_flight_refuses_data_with_other_model_options_than_its_compiled_plant():
@@ -226,6 +227,6 @@ def test_a_flight_refuses_data_with_other_model_options_than_its_compiled_plant(
     disagree with its plant would fly other equations than it says, so fly() refuses it."""
     from twinlift.flight import mission as mission_mod
     setup = Mission.from_yaml(EX / "paper_mission.yaml", [*HOVER, "mission.end_time_s=1"]).prepare()
-    setup.a = _option(setup.a, "tail_wake_model", 1.0)
+    setup.plant_aero = _option(setup.plant_aero, "tail_wake_model", 1.0)
     with pytest.raises(ValueError, match="tail_wake_model = 1 .the plant's: 0."):
         mission_mod.fly(setup)

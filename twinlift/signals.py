@@ -6,7 +6,7 @@ which ``make generate`` writes from ``modeling/``; everything else is defined he
 modules import these names and slices instead of retyping lists or indices.
 
 A :class:`Layout` is an ordered set of named blocks packed into one vector (the compiled
-functions' inputs and outputs): ``L.size``, ``L.slice(name)``, ``L.pack(**blocks)``,
+functions' inputs and outputs): ``L.size``, ``L.block_names``, ``L.slice(name)``, ``L.pack(**blocks)``,
 ``L.unpack(vector)`` and ``L.split(matrix)`` (rows of a per-step output matrix).
 
 Units inside are the paper's: ft, slug, s, lb, rad (z down).
@@ -64,6 +64,11 @@ class Layout:
 
     def slice(self, name: str) -> slice:
         return self._slices[name]
+
+    @property
+    def block_names(self) -> tuple:
+        """The blocks' names, in order."""
+        return tuple(n for n, _ in self.blocks)
 
     def block_size(self, name: str) -> int:
         s = self._slices[name]
@@ -183,7 +188,7 @@ ROTOR_STATES = tuple(f"{r}_{n}" for n in (1, 2) for r in ("lambda0", "lambda1s",
 NR = len(ROTOR_STATES)
 #: carried state s of the closed loop: x (48), the lagged control u(t - dt) (8), the
 #: outer loop's integral states (14), the dynamic rotor's states (10; carried unchanged by
-#: the quasi-steady plant: system.Plant.rotor_model)
+#: the quasi-steady plant: structure.Plant.rotor_model)
 CARRIED = Layout([("x", STATE), ("u_prev", tuple(f"{c}_prev" for c in CONTROLS)),
                   ("xi", tuple(f"xi_{y}" for y in OUTPUTS)), ("r", ROTOR_STATES)])
 #: per-step command input: yc, yc', yc'' (Eqs. 58, 60-62)

@@ -439,7 +439,7 @@ def _tension_sums_constant(e: Evidence) -> Verdict:
        reason="reading of 'negligible compared to the load weight': below 5 % of it")
 def _load_aero_small(e: Evidence) -> Verdict:
     s = e.s
-    aero = float(np.sqrt(s["ax4_aero"] ** 2 + s["ay4_aero"] ** 2 + s["az4_aero"] ** 2).max() / e.setup.P["g"])
+    aero = float(np.sqrt(s["ax4_aero"] ** 2 + s["ay4_aero"] ** 2 + s["az4_aero"] ** 2).max() / e.setup.parameter("g"))
     e.metrics["load_aero_specific_force_peak_g"] = aero
     return Verdict(aero, e.whole_mission(aero < 0.05))
 

@@ -366,10 +366,8 @@ def warm(job: dict, pool: bool = True) -> dict:
                     m.prepare(tiered=False)
             except Exception:  # noqa: BLE001 - no trim: at least the compiled step
                 from ..flight import simulate
-                c = m.config
                 with pooling():
-                    simulate.Stepper(m.plant, scheme=c.mission.integrator, flapping=c.mission.plant_flapping,
-                                     design=c.mission.controller_rotor, jit=True)
+                    simulate.Stepper(m.structure, jit=True)
         ok = True
     except Exception:  # noqa: BLE001
         ok = False

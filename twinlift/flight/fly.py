@@ -15,6 +15,7 @@ import numpy as np
 from .. import signals
 from ..errors import FailureKind, RunFailure
 from ..io import results
+from ..model import system
 from . import simulate
 from .monitor import Monitor, singular_values
 
@@ -49,25 +50,26 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     K = st.chunk
     ncols = len(results.columns())
     data = np.empty((setup.n_steps + 1, ncols))  # preallocated: no copy at the end
-    s = simulate.carried_state(st.plant, setup.trim.x, setup.trim.u, setup.a, setup.rho,
+    s = simulate.carried_state(st.structure, setup.trim.x, setup.trim.u, setup.plant_aero, setup.rho,
                                setup.air(np.zeros(1))[signals.AIR.slice("plant"), 0])
     gen = setup.command_generator()
     monitor = Monitor(setup)
     t0 = time.perf_counter()
     failure, interrupted = None, None
     done = 0
-    m4 = setup.P["m4"]
+    m4 = setup.parameter("m4")
     run = st.run_fused if path == "fused" else st.run_steps
     const = setup.constants()
-    st.plant.check(setup.a, "the plant's aerodynamic data (setup.a)")
-    st.plant.check(setup.ac, "the controller's aerodynamic data (setup.ac)")
+    system.check_options(st.structure.plant, setup.plant_aero, "the plant's aerodynamic data (setup.plant_aero)")
+    system.check_options(st.structure.plant, setup.controller_aero,
+                         "the controller's aerodynamic data (setup.controller_aero)")
     last_good, t_good = s[:signals.NX].copy(), 0.0  # the trim: good by construction
     rows = 0
 
     def chunk(s, t, final=False):
         yc, ycd, ycdd = gen(t)
         airs = setup.air(t)
-        S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, *const)
+        S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, const)
         out = simulate.split_outputs(OUT)
         out["sigma_min"], out["rank_D"] = singular_values(out["D"])
         X = np.hstack([s[:, None], S[:, :-1]])  # the state at the start of each step

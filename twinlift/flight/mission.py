@@ -7,8 +7,10 @@
     run.series["x4"], run.summary["claims"], run.failure
     run.save("results/x")         # timeseries.csv/.parquet, trim.json, summary.json, figures
 
-Mission.prepare() builds the Setup (plant, parameters, trim, compiled step, commands, the
-air each body meets, pre-flight warnings); twinlift.flight.fly flies it chunk by chunk,
+Mission.structure is every choice of the file that changes the equations
+(twinlift.model.structure.Structure); Mission.prepare() builds the Setup (the structure, the
+step's run constants by name, trim, compiled step, commands, the air each body meets,
+pre-flight warnings); twinlift.flight.fly flies it chunk by chunk,
 checked by twinlift.flight.monitor (the run-time failures); twinlift.flight.run.Run holds
 the result.
 """
@@ -28,6 +30,7 @@ from ..control import commands, routes, sas_gains
 from ..control.gains import control_vector, named_gains
 from ..errors import ConfigError, TrimError
 from ..model import equations, params as mb_params, system
+from ..model.structure import Plant, Structure
 from . import simulate, trim as twin_trim
 from .fly import fly
 
@@ -105,10 +108,14 @@ class Mission:
 
     # ------------------------------------------------------------ the model it defines
     @property
-    def plant(self) -> system.Plant:
-        """The structure: the cable model and the UH-60 model options of the data
-        (system.Plant.of; the other data are run-time inputs)."""
-        return system.Plant.of(self.config.system.cables, self.aero, self.config.system.rotor_model)
+    def structure(self) -> Structure:
+        """Every choice of the mission file that changes the equations, under the file's names
+        (twinlift.model.structure.Structure): system.cables, system.rotor_model and the UH-60
+        model options of system.aero.uh60 (its plant part, Plant.of), mission.integrator,
+        mission.plant_flapping, mission.controller_rotor. The other data are run-time inputs."""
+        s, m = self.config.system, self.config.mission
+        return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model), integrator=m.integrator,
+                         plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor)
 
     @property
     def parameters(self) -> dict:
@@ -154,14 +161,14 @@ class Mission:
         if not enforce_limits:
             c = self.config
             x4, y4 = c.trim.load_position_ft
-            return twin_trim.trim(self.plant, self.parameters, self.rho, load_position=(x4, y4, -c.trim.load_height_ft),
+            return twin_trim.trim(self.structure, self.parameters, self.rho, load_position=(x4, y4, -c.trim.load_height_ft),
                                   psi_bar=c.trim.bar_heading_deg * DEG, limits=self.limits, aero=self.aero,
                                   wind=air_data.trim_wind(c), velocity=air_data.trim_velocity(c))
         if self._trim is None:
             c = self.config
             x4, y4 = c.trim.load_position_ft
             try:
-                tr = twin_trim.trim(self.plant, self.parameters, self.rho,
+                tr = twin_trim.trim(self.structure, self.parameters, self.rho,
                                     load_position=(x4, y4, -c.trim.load_height_ft),
                                     psi_bar=c.trim.bar_heading_deg * DEG, limits=self.limits,
                                     aero=self.aero, wind=air_data.trim_wind(c),
@@ -199,21 +206,18 @@ class Mission:
         c = self.config
         m = c.mission
         done = []
-        stepper = simulate.Stepper(self.plant, scheme=m.integrator, flapping=m.plant_flapping,
-                                   design=m.controller_rotor, jit=jit, tiered=tiered,
+        structure = self.structure
+        stepper = simulate.Stepper(structure, jit=jit, tiered=tiered,
                                    meanwhile=lambda: done.append(self.trim()))  # while the step compiles
         tr, trim_seconds = done[0], stepper.meanwhile_seconds
         y_trim = np.array(equations.fn("outputs")(tr.x[:signals.NX1])).ravel()
-        gains = named_gains(c)
-        lo, hi = self.limits
-        ctrl = self.control_vector(tr)
-        P, Pc = self.parameters, self.controller_parameters
         a = self.aero
-        setup = Setup(mission=self, plant=self.plant, P=P, Pc=Pc, rho=self.rho, trim=tr, stepper=stepper,
-                      gains=gains, ctrl=ctrl, p=mb_params.vector(P, c.system.cables),
-                      pc=mb_params.vector(Pc, c.system.cables), a=a, ac=a, segments=self.segments(),
-                      dt=m.time_step_s, n_steps=m.n_steps(), y_trim=y_trim, limits=(lo, hi),
-                      trim_seconds=trim_seconds, prepare_seconds=time.perf_counter() - t0)
+        setup = Setup(mission=self, structure=structure, trim=tr, stepper=stepper, gains=named_gains(c),
+                      plant_parameters=mb_params.vector(self.parameters, c.system.cables),
+                      controller_parameters=mb_params.vector(self.controller_parameters, c.system.cables),
+                      plant_aero=a, controller_aero=a, rho=self.rho, control_vector=self.control_vector(tr),
+                      dt=m.time_step_s, segments=self.segments(), n_steps=m.n_steps(), y_trim=y_trim,
+                      limits=self.limits, trim_seconds=trim_seconds, prepare_seconds=time.perf_counter() - t0)
         setup.commands = commands.Commands(setup.segments, y_trim, tr.velocity, c.mission.heading, setup.dt)
         setup.air = air_data.provider(setup)
         setup.warnings = preflight_warnings(setup)
@@ -241,30 +245,33 @@ class Mission:
 
 @dataclass
 class Setup:
-    """What a flight needs, in internal units (built by Mission.prepare)."""
+    """What a flight needs, in internal units (built by Mission.prepare).
+
+    The step's run constants are fields under their names in the step
+    (twinlift.flight.simulate.RUN_CONSTANTS): :meth:`constants` packs them by name."""
 
     mission: Mission
-    plant: system.Plant
-    P: dict
-    Pc: dict
-    rho: float
-    trim: twin_trim.TwinTrim
-    stepper: simulate.Stepper
-    gains: dict
-    ctrl: np.ndarray
-    p: np.ndarray
-    pc: np.ndarray
-    a: np.ndarray
-    ac: np.ndarray
-    segments: list
-    dt: float
+    structure: Structure          # every choice that changes the equations (Mission.structure)
+    trim: twin_trim.TwinTrim      # the initial condition
+    stepper: simulate.Stepper     # the compiled step of `structure`
+    gains: dict                   # the outer loop's gains by name (control.gains.named_gains)
+    # ---- the step's run constants (simulate.RUN_CONSTANTS), by name
+    plant_parameters: np.ndarray       # the plant's multibody parameters (signals.PARAMS order; ft, slug, s)
+    controller_parameters: np.ndarray  # those the controller's model assumes (same order)
+    plant_aero: np.ndarray             # the plant's aerodynamic data (model.system.AERO)
+    controller_aero: np.ndarray        # the controller model's aerodynamic data (AERO)
+    rho: float                         # air density, slug/ft^3
+    control_vector: np.ndarray         # the control law's parameters (signals.CTRL: gains, limits, SAS)
+    dt: float                          # time step, s
+    # ----
+    segments: list                # the commanded moves (control.commands.Segment)
     n_steps: int
-    y_trim: np.ndarray
-    limits: tuple
+    y_trim: np.ndarray            # the outputs of Eq. 50 at the trim (ft, rad)
+    limits: tuple                 # blade-angle limits (lo, hi), rad, per helicopter
     trim_seconds: float = 0.0
     prepare_seconds: float = 0.0
-    air: object = None
-    commands: object = None
+    air: object = None            # air.points.Provider: the air each body meets
+    commands: object = None       # control.commands.Commands
     warnings: list = field(default_factory=list)
 
     def command_generator(self):
@@ -275,9 +282,14 @@ class Setup:
     def cfg(self) -> config.MissionFile:
         return self.mission.config
 
-    def constants(self) -> tuple:
-        """The step's constant inputs: p, pc, a, ac, rho, c, dt."""
-        return self.p, self.pc, self.a, self.ac, self.rho, self.ctrl, self.dt
+    def parameter(self, name: str) -> float:
+        """One of the plant's multibody parameters, by name (from plant_parameters)."""
+        return float(self.plant_parameters[signals.PARAMS.index(name)])
+
+    def constants(self) -> np.ndarray:
+        """The step's run constants packed by name (simulate.RUN_CONSTANTS) from the fields
+        of the same names."""
+        return simulate.RUN_CONSTANTS.pack(**{n: getattr(self, n) for n in simulate.RUN_CONSTANTS.block_names})
 
 
 def preflight_warnings(setup) -> list[str]:
@@ -298,8 +310,7 @@ def preflight_warnings(setup) -> list[str]:
                 out.append(f"the trim's {name}_{i + 1} = {v / DEG:.2f} deg is {margin:.2f} deg "
                            f"{'below' if side == 'upper' else 'above'} its {side} limit {lim:g} deg "
                            f"(mission.failure.min_trim_margin_deg = {bound:g}): a manoeuvre may saturate it")
-    a = setup.a
-    P_heli = system.aero_tables(a)[0]
+    P_heli = system.aero_tables(setup.plant_aero)[0]
     for i in range(2):
         z = setup.trim.z[system.NZ * i:system.NZ * (i + 1)]
         x = setup.trim.x

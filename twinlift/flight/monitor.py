@@ -93,7 +93,7 @@ def _non_finite(c: Chunk):
 
 @check(FailureKind.LENGTH_ERROR)
 def _length_error(c: Chunk):
-    if c.monitor.setup.plant.cables != "inelastic":
+    if c.monitor.setup.structure.plant.cables != "inelastic":
         return None
     le, f = np.abs(c.out["length_error"]), c.f
     return le.max(axis=0) > f.max_length_error_ft, lambda k: (
@@ -111,7 +111,7 @@ def _rank(c: Chunk):
 
 @check(FailureKind.SLACK)
 def _slack(c: Chunk):
-    if c.monitor.setup.plant.cables != "elastic":
+    if c.monitor.setup.structure.plant.cables != "elastic":
         return None
     T, f = c.out["T"], c.f
     return T.min(axis=0) <= f.min_tension_lb, lambda k: (

@@ -18,6 +18,7 @@ from .. import signals
 from ..control import feedback, gains
 from ..errors import TrimError
 from ..model import equations, geometry, params as mb_params, system
+from ..model.structure import Structure
 from . import simulate
 from .trim import TwinTrim
 
@@ -52,7 +53,7 @@ def settle_control_vector():
     return make
 
 
-def settle(plant: system.Plant, mb: dict, rho: float, start: TwinTrim, ctrl_vector_fn,
+def settle(structure: Structure, mb: dict, rho: float, start: TwinTrim, ctrl_vector_fn,
            duration: float = 600.0, dt: float = 0.0125, tol_deg: float = 1e-3, phase_s: float = 60.0,
            load_position=(0.0, 0.0, 0.0), psi_bar=-math.pi / 4, jit: bool = True, aero=None) -> Settled:
     """The paper's trim method for h != 0: start from another trim (its h = 0 trim), place
@@ -68,19 +69,23 @@ def settle(plant: system.Plant, mb: dict, rho: float, start: TwinTrim, ctrl_vect
     position loops and is unstable. ctrl_vector_fn(trim) gives the control vector: the
     paper's gains with integral action added on x4 - xbar, y4 - ybar and the headings, so
     that the rest state has no steady error. Stops when, over a phase, the attitudes and
-    controls change by less than tol_deg.
+    controls change by less than tol_deg. structure: what the loop is built from
+    (twinlift.model.structure.Structure; the paper's: ``Structure()``).
     """
-    stepper = simulate.Stepper(plant, scheme="paper", flapping="lagged", jit=jit)
-    p = mb_params.vector(mb, plant.cables)
+    stepper = simulate.Stepper(structure, jit=jit)
+    p = mb_params.vector(mb, structure.plant.cables)
     a = system.aero_vector() if aero is None else np.asarray(aero, float)
-    plant.check(a)
+    system.check_options(structure.plant, a)
     att0 = start.attitudes
     x0 = geometry.hover_state(mb, attitudes=((att0[0], att0[1]), (att0[2], att0[3])),
                                    load_position=load_position, psi_bar=psi_bar)
-    s = simulate.carried_state(plant, x0, start.u, a, rho)
+    s = simulate.carried_state(structure, x0, start.u, a, rho)
     ref = TwinTrim(attitudes=start.attitudes, u=start.u, x=x0, z=start.z, T=start.T,
                    residual=np.nan, residual_equations=np.nan, sticks=start.sticks, limits_hit=[])
     c = ctrl_vector_fn(ref)
+    # the plant and the controller's model are the same here
+    constants = simulate.RUN_CONSTANTS.pack(plant_parameters=p, controller_parameters=p, plant_aero=a,
+                                            controller_aero=a, rho=rho, control_vector=c, dt=dt)
     K = stepper.chunk
     airs = np.zeros((signals.AIR.size, K))
     per_phase = max(1, int(round(phase_s / (K * dt))))
@@ -100,7 +105,7 @@ def settle(plant: system.Plant, mb: dict, rho: float, start: TwinTrim, ctrl_vect
         cmds = np.vstack([np.repeat(y_hold[:, None], K, axis=1), np.zeros((2 * signals.NY, K))])
         before = np.r_[s[iatt], s[iu]]
         for _ in range(per_phase):
-            S, _out = stepper.run_fused(s, cmds, airs, p, p, a, a, rho, c, dt)
+            S, _out = stepper.run_fused(s, cmds, airs, constants)
             s = S[:, -1]
             t += K * dt
             if not np.all(np.isfinite(s)):

@@ -4,12 +4,12 @@ A step (fixed dt, control held over it):
   1. the controller's rotor state z_c from the lagged control u(t - dt) (Eq. 41), with the
      controller's model (its parameters pc, ac and the air it knows of);
   2. SAS, u_in = u_trim + L d_delta (Eqs. 43-45);
-  3. M, r, S of Eq. 38 linearized about the lagged control (design "quasi_steady"; or at
-     fixed z_c, design "frozen"); r~ = r + S u_in; D, f* (Eq. 56); v (Eq. 58);
+  3. M, r, S of Eq. 38 linearized about the lagged control (controller_rotor "quasi_steady";
+     or at fixed z_c, controller_rotor "frozen"); r~ = r + S u_in; D, f* (Eq. 56); v (Eq. 58);
      u_out by least squares (Eq. 57); u = clip(u_in + u_out, limits);
-  4. the plant integrated over dt with u held: the paper's scheme or RK4
-     (twinlift.flight.integrators), with the plant's own parameters p, a and the air at its
-     points; inside the step the rotor state follows the state with the lagged control,
+  4. the plant integrated over dt with u held: the integrator "paper" or "rk4"
+     (twinlift.flight.integrators), with the plant's own parameters and aerodynamic data and
+     the air at its points; inside the step the rotor state follows the state with the lagged control,
      and with u at the step's end (Eq. 41 with controls held over each step), or, for the
      "physical" plant, with u throughout (Eq. 39);
   5. inelastic cables: projection onto the cable constraints (twinlift.model);
@@ -19,21 +19,31 @@ The step is three compiled parts joined by a small function: the control law (1-
 plant's first stage and the rest of its step (4-5), which a cold start compiles in
 parallel (twinlift.compiled.Parts).
 
-Inputs of the step (twinlift.signals): s (CARRIED), cmd (COMMAND), air (AIR: the plant's air
-velocity at its points, then the air the controller's model assumes), p and pc (multibody
-parameters of the plant and of the controller's model), a and ac (aerodynamic data, AERO),
-rho (slug/ft^3), c (CTRL), dt (s). Outputs: s_next and out (STEP_OUT). Every number is an
-input: a new mass, coefficient, wind or seed never recompiles.
+What the step is built from is a twinlift.model.structure.Structure (cables, rotor model, model
+options, integrator, plant flapping, the controller's design model, outputs), passed whole to
+every function here; its name() and key() name the compiled step in the compile cache.
+
+Inputs of the step (STEP_INPUTS; twinlift.signals): s (CARRIED), cmd (COMMAND), air (AIR: the
+plant's air velocity at its points, then the air the controller's model assumes), and the run
+constants (RUN_CONSTANTS, by name): plant_parameters and controller_parameters (the multibody
+parameters of the plant and of the controller's model, signals.PARAMS order), plant_aero and
+controller_aero (aerodynamic data, AERO), rho (slug/ft^3), control_vector (CTRL), dt (s).
+Outputs: s_next and out (STEP_OUT). Every number is an input: a new mass, coefficient, wind or
+seed never recompiles.
 
 Paths: ``Stepper.run_steps`` calls the compiled step from Python once per step;
 ``Stepper.run_fused`` runs chunks of many steps inside one compiled call (CasADi mapaccum).
-Both evaluate the same step function, so their results agree to rounding.
+Both evaluate the same step function, so their results agree to rounding. Both take the run
+constants as one vector packed by name (``RUN_CONSTANTS.pack(plant_parameters=..., ...)``,
+or a mapping of the same names; a prepared mission's: ``Setup.constants()``).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -43,6 +53,7 @@ from .. import compiled, signals
 from ..control import feedback, sas
 from . import integrators
 from ..model import equations, system
+from ..model.structure import Structure
 from ..aero import uh60
 from ..errors import InstallationError
 
@@ -52,15 +63,18 @@ NCTRL = signals.CTRL.size
 NOUT = signals.STEP_OUT.size
 NP, NA, NAIR = system.NP, system.NA, signals.NAIR
 
-#: the step's inputs, in order
-STEP_INPUTS = ("s", "cmd", "air", "p", "pc", "a", "ac", "rho", "c", "dt")
-#: inputs that change every step (the others are constant over a run)
+#: the step's inputs that are constant over a run, by name: a run's are packed from the
+#: fields of the same names of twinlift.flight.mission.Setup (Setup.constants()); what
+#: depends on them alone is computed once per run (:func:`hoist`)
+RUN_CONSTANTS = signals.Layout([("plant_parameters", NP), ("controller_parameters", NP), ("plant_aero", NA),
+                                ("controller_aero", NA), ("rho", 1), ("control_vector", NCTRL), ("dt", 1)])
+#: inputs that change every step
 PER_STEP = ("cmd", "air")
-#: inputs that are constant over a run: what depends on them alone is computed once per run
-RUN_CONSTANTS = STEP_INPUTS[3:]
+#: the step's inputs, in order: the carried state, the per-step inputs, the run constants
+STEP_INPUTS = ("s", *PER_STEP, *RUN_CONSTANTS.block_names)
 #: the length of each step input
-STEP_SIZES = {"s": NS, "cmd": NCMD, "air": signals.AIR.size, "p": NP, "pc": NP, "a": NA, "ac": NA, "rho": 1,
-              "c": NCTRL, "dt": 1}
+STEP_SIZES = {"s": NS, "cmd": NCMD, "air": signals.AIR.size,
+              **{n: RUN_CONSTANTS.block_size(n) for n in RUN_CONSTANTS.block_names}}
 
 
 def _step_symbols(kind) -> dict:
@@ -68,15 +82,16 @@ def _step_symbols(kind) -> dict:
     return {n: kind.sym(n, STEP_SIZES[n]) for n in STEP_INPUTS}
 
 
-def carried_state(plant: system.Plant, x, u, a, rho, air_plant=None) -> np.ndarray:
+def carried_state(structure: Structure, x, u, a, rho, air_plant=None) -> np.ndarray:
     """The carried state s (signals.CARRIED) of a run that starts at rest in (x, u): the
     trim's control as the lagged one, zero integral states and, for the dynamic plant, its
     rotor states at rest (system's rotor_rest; zeros for the quasi-steady plant, which
-    carries them unchanged). air_plant: the plant's air input at the start (still air if None)."""
+    carries them unchanged). a: the plant's aerodynamic data; air_plant: the plant's air
+    input at the start (still air if None)."""
     r = np.zeros(signals.NR)
-    if plant.dynamic:
+    if structure.plant.dynamic:
         air = system.still_air() if air_plant is None else np.asarray(air_plant, float)
-        r = np.array(system.functions(plant)["rotor_rest"](x, u, a, rho, air)).ravel()
+        r = np.array(system.functions(structure.plant)["rotor_rest"](x, u, a, rho, air)).ravel()
     return np.r_[np.asarray(x, float), np.asarray(u, float), np.zeros(signals.NY), r]
 
 
@@ -85,49 +100,36 @@ def split_outputs(out: np.ndarray) -> dict:
     return signals.STEP_OUT.split(out)
 
 
-DESIGNS = ("quasi_steady", "frozen")
-OUTPUT_SETS = ("paper", "attachment")
-FLAPPING = ("lagged", "physical")
-
-
-def step_name(plant: system.Plant, scheme: str, flapping: str, design: str, outputs: str) -> str:
-    if plant.dynamic:  # the plant's rotor has its own states: no lagged or physical flapping
-        return f"step_{plant.cables}_{scheme}_dynamic_{design}_{outputs}"
-    return f"step_{plant.cables}_{scheme}_{flapping}_{design}_{outputs}"
-
-
 @functools.lru_cache(maxsize=8)
-def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str = "control_law",
-                options: tuple | None = None, rotor_model: str = "quasi_steady") -> ca.Function:
-    """SX function of steps 1-3: (x, u_prev, xi, cmd, air_c, pc, ac, rho, c) -> (u, u_in,
-    u_out, d_delta, y, y', v, f*, D, saturated).
+def control_law(structure: Structure = Structure(), name: str = "control_law") -> ca.Function:
+    """SX function of steps 1-3: (x, u_prev, xi, cmd, air_c, controller_parameters,
+    controller_aero, rho, control_vector) -> (u, u_in, u_out, d_delta, y, y', v, f*, D,
+    saturated), for the structure's controller_rotor (the design model), outputs and the
+    plant's rotor model and model options.
 
     The controller's model has inelastic cables even when the plant's are elastic: with
     elastic cables the load's accelerations do not depend on the controls at once (its rows
     of D vanish: relative degree 4), so the paper's inversion needs the rigid-cable model.
 
-    design "frozen" is the paper's Eq. 41 read literally: S = dr/du with the rotor state
+    controller_rotor "frozen" is the paper's Eq. 41 read literally: S = dr/du with the rotor state
     held at its lagged value. With TM-84281's rotor this loop is unstable at the first
     steps (docs/controller.md): with the flapping frozen, cyclic pitch acts only through
     the aerodynamic shear at the hinges, a quarter turn out of phase with its real effect
     through the flapping, and the step-to-step iteration of the inversion has spectral
-    radius 1.49 at the trim. design "quasi_steady" (default) keeps the paper's structure but
+    radius 1.49 at the trim. controller_rotor "quasi_steady" (default) keeps the paper's structure but
     builds r and S from Eq. 38 with Eq. 39 substituted, linearized about the lagged
     control: r + S u = r(u_prev) + dr/du(u_prev) (u - u_prev), flapping response included.
 
     outputs "paper" are Eq. 50 (y = C1 x1, with the generated grad_x1(E x2)); "attachment"
     replaces the helicopter c.g.s by their attachment points (feedback.hold_outputs),
-    for the trim's hold loop. options: the model options of the controller's model
-    (system.Plant.options; None: run-time inputs). rotor_model: the plant's; against the
-    dynamic rotor the design model is that plant's quasi-steady limit (the steady inflow
-    gradient with the moment forcing, uh60.DYNAMIC_STEADY_OPTIONS, as its trim), not the uniform
-    inflow a mission's data may say: otherwise the controller would not hold the plant's own trim in forward flight.
+    for the trim's hold loop. The controller's model has the plant's model options (its
+    Plant.options; None: run-time inputs) and rotor model; against the dynamic rotor the
+    design model is that plant's quasi-steady limit (uh60.DYNAMIC_STEADY_OPTIONS: the steady inflow gradient with the
+    moment forcing, as its trim),
+    not the uniform inflow a mission's data may say: otherwise the controller would not hold
+    the plant's own trim in forward flight.
     """
-    if outputs not in OUTPUT_SETS:
-        raise ValueError(f"outputs must be one of {OUTPUT_SETS}, got {outputs!r}")
-    if design not in DESIGNS:
-        raise ValueError(f"design must be one of {DESIGNS}, got {design!r}")
-    law_plant = system.Plant(cables="inelastic", options=options, rotor_model=rotor_model)
+    law_plant = dataclasses.replace(structure.plant, cables="inelastic")
     f = system.functions(law_plant)
     x = ca.SX.sym("x", signals.NX)
     u_prev = ca.SX.sym("u_prev", signals.NU)
@@ -139,16 +141,16 @@ def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str 
     rho = ca.SX.sym("rho")
     c = ca.SX.sym("c", NCTRL)
     k = signals.CTRL.unpack(c)
-    if design == "frozen":
+    if structure.controller_rotor == "frozen":
         z = f["rotor_state"](x, u_prev, ac, rho, air_c)
         M, r0, S = f["affine"](x, z, pc, ac, rho, air_c)
     else:
         M, r0, S = f["affine_qs"](x, u_prev, pc, ac, rho, air_c)
-    L, _ = uh60.mixing(system.aero_tables(law_plant.aero(ac))[0])
+    L, _ = uh60.mixing(system.aero_tables(system.fold_options(law_plant, ac))[0])
     R = system.body_rotations(x[:signals.NX1])
     u_in, dd = sas.u_in(x, R[0], R[1], k["sas_trim"], k["u_trim"], L, k["sas_gains"], k["sas_authority"])
     r_tilde = r0 + ca.mtimes(S, u_in)
-    y_out = None if outputs == "paper" else feedback.hold_outputs(x[:signals.NX1], pc)
+    y_out = None if structure.outputs == "paper" else feedback.hold_outputs(x[:signals.NX1], pc)
     y, ydot, D, fstar = feedback.feedback_terms(x, M, r_tilde, S, y_out)
     cm = signals.COMMAND.unpack(cmd)
     v = feedback.outer_loop(y, ydot, xi, cm["yc"], cm["ycd"], cm["ycdd"], k["K_P"], k["K_D"], k["K_I"],
@@ -159,13 +161,18 @@ def control_law(design: str = "quasi_steady", outputs: str = "paper", name: str 
     sat = ca.if_else(u_raw < k["u_min"], -1, 0) + ca.if_else(u_raw > k["u_max"], 1, 0)
     return ca.Function(name, [x, u_prev, xi, cmd, air_c, pc, ac, rho, c],
                        [u, u_in, u_out, dd, y, ydot, v, fstar, D, sat],
-                       ["x", "u_prev", "xi", "cmd", "air_c", "pc", "ac", "rho", "c"],
+                       ["x", "u_prev", "xi", "cmd", "air_c", "controller_parameters", "controller_aero", "rho",
+                        "control_vector"],
                        ["u", "u_in", "u_out", "d_delta", "y", "ydot", "v", "fstar", "D", "sat"])
 
 
 def _plant_symbols():
     return (ca.SX.sym("x", signals.NX), ca.SX.sym("u", signals.NU), ca.SX.sym("u_prev", signals.NU),
             ca.SX.sym("air", NAIR), ca.SX.sym("p", NP), ca.SX.sym("a", NA), ca.SX.sym("rho"))
+
+
+#: the names of the plant parts' inputs (plant_first_stage, plant_rest: then dt and more)
+_PLANT_INPUTS = ["x", "u", "u_prev", "air", "plant_parameters", "plant_aero", "rho"]
 
 
 def _rotor(f, flapping, u, u_prev, a, rho, air):
@@ -179,30 +186,30 @@ def _rotor(f, flapping, u, u_prev, a, rho, air):
     return rotor
 
 
-def plant_first_stage(plant: system.Plant, flapping: str = "lagged", name: str = "plant_first") -> ca.Function:
-    """SX function of the plant at the step's start: (x, u, u_prev, air, p, a, rho) ->
-    (x2', T, flapping, load aerodynamic force, cable-length error, rotor powers): the
-    integrator's first stage and the outputs recorded for the step. The dynamic plant
-    (plant.rotor_model) takes the rotor states r as one more input and gives r' too."""
-    if flapping not in FLAPPING:
-        raise ValueError(f"flapping must be one of {FLAPPING}, got {flapping!r}")
+def plant_first_stage(structure: Structure, name: str = "plant_first") -> ca.Function:
+    """SX function of the plant at the step's start: (x, u, u_prev, air, plant_parameters,
+    plant_aero, rho) -> (x2', T, flapping, load aerodynamic force, cable-length error, rotor
+    powers): the integrator's first stage and the outputs recorded for the step, with the
+    structure's plant and plant_flapping. The dynamic plant (plant.rotor_model) takes the
+    rotor states r as one more input and gives r' too."""
+    plant = structure.plant
     if plant.dynamic:
         return _dynamic_first_stage(plant, name)
     f = system.functions(plant)
     x, u, u_prev, air, p, a, rho = _plant_symbols()
-    z0 = _rotor(f, flapping, u, u_prev, a, rho, air)(x, 0.0)
+    z0 = _rotor(f, structure.plant_flapping, u, u_prev, a, rho, air)(x, 0.0)
     x2dot0, T = f["accel"](x, u, z0, p, a, rho, air)
     w, power = f["wrench"](x, u, z0, a, rho, air)
     len_err = equations.fn("length_error")(x[:signals.NX1], p)
     nz = system.NZ
     flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
     return ca.Function(name, [x, u, u_prev, air, p, a, rho], [x2dot0, T, flap, w[18:21], len_err, power],
-                       ["x", "u", "u_prev", "air", "p", "a", "rho"],
-                       ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power"])
+                       _PLANT_INPUTS, ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power"])
 
 
 def _dynamic_first_stage(plant, name):
-    """plant_first_stage of the dynamic plant: (x, u, u_prev, air, p, a, rho, r) -> (x2', T,
+    """plant_first_stage of the dynamic plant: (x, u, u_prev, air, plant_parameters, plant_aero,
+    rho, r) -> (x2', T,
     flapping, load aerodynamic force, cable-length error, rotor powers, r'). The rotor follows
     the control held over the step (u); u_prev is not used."""
     f = system.functions(plant)
@@ -214,14 +221,14 @@ def _dynamic_first_stage(plant, name):
     nz = system.NZ
     flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
     return ca.Function(name, [x, u, u_prev, air, p, a, rho, r], [x2dot0, T, flap, w[18:21], len_err, power, r_dot],
-                       ["x", "u", "u_prev", "air", "p", "a", "rho", "r"],
+                       [*_PLANT_INPUTS, "r"],
                        ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power", "r_dot"])
 
 
-def _dynamic_rest(plant, scheme, name):
-    """plant_rest of the dynamic plant: (x, u, u_prev, air, p, a, rho, dt, x2' and r' of the
-    first stage, r) -> (x_next, drift, r_next): the rotor states are integrated with the
-    velocities (the scheme's second-order part), by the same stages."""
+def _dynamic_rest(plant, integrator, name):
+    """plant_rest of the dynamic plant: (x, u, u_prev, air, plant_parameters, plant_aero, rho,
+    dt, x2' and r' of the first stage, r) -> (x_next, drift, r_next): the rotor states are
+    integrated with the velocities (the integrator's second-order part), by the same stages."""
     f = system.functions(plant)
     x, u, u_prev, air, p, a, rho = _plant_symbols()
     dt = ca.SX.sym("dt")
@@ -242,30 +249,29 @@ def _dynamic_rest(plant, scheme, name):
         rd, z, hm = f["rotor_dynamics"](xs, u, rs, a, rho, air)
         return ca.vertcat(f["accel_h"](xs, u, z, hm, p, a, rho, air)[0], rd)
 
-    x1n, x2en = integrators.step(kin, acc, x1, x2e, dt, scheme)
+    x1n, x2en = integrators.step(kin, acc, x1, x2e, dt, integrator)
     xn = ca.vertcat(x1n, x2en[:n2])
     drift = equations.fn("length_error")(x1n, p)
     if plant.cables == "inelastic":
         xn = equations.projection_function()(xn, p)
     return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0, r_dot0, r], [xn, drift, x2en[n2:]],
-                       ["x", "u", "u_prev", "air", "p", "a", "rho", "dt", "x2dot0", "r_dot0", "r"],
-                       ["x_next", "drift", "r_next"])
+                       [*_PLANT_INPUTS, "dt", "x2dot0", "r_dot0", "r"], ["x_next", "drift", "r_next"])
 
 
-def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",
-               name: str = "plant_rest") -> ca.Function:
-    """SX function of the rest of the plant's step: (x, u, u_prev, air, p, a, rho, dt, x2'
-    of the first stage) -> (x_next, drift): the other stages of the scheme
-    (twinlift.flight.integrators), and, for inelastic cables, the projection onto the constraints
-    (twinlift.model); drift is each cable's length error before the projection. The
-    dynamic plant: :func:`_dynamic_rest`."""
+def plant_rest(structure: Structure, name: str = "plant_rest") -> ca.Function:
+    """SX function of the rest of the plant's step: (x, u, u_prev, air, plant_parameters,
+    plant_aero, rho, dt, x2' of the first stage) -> (x_next, drift): the other stages of the
+    structure's integrator (twinlift.flight.integrators), with its plant_flapping, and, for
+    inelastic cables, the projection onto the constraints (twinlift.model); drift is each
+    cable's length error before the projection. The dynamic plant: :func:`_dynamic_rest`."""
+    plant = structure.plant
     if plant.dynamic:
-        return _dynamic_rest(plant, scheme, name)
+        return _dynamic_rest(plant, structure.integrator, name)
     f = system.functions(plant)
     x, u, u_prev, air, p, a, rho = _plant_symbols()
     dt = ca.SX.sym("dt")
     x2dot0 = ca.SX.sym("x2dot0", signals.NX - signals.NX1)
-    rotor = _rotor(f, flapping, u, u_prev, a, rho, air)
+    rotor = _rotor(f, structure.plant_flapping, u, u_prev, a, rho, air)
     x1, x2 = x[:signals.NX1], x[signals.NX1:]
 
     def kin(x1_, x2_):
@@ -277,13 +283,13 @@ def plant_rest(plant: system.Plant, scheme: str = "paper", flapping: str = "lagg
         xs = ca.vertcat(x1_, x2_)
         return f["accel"](xs, u, rotor(xs, tau), p, a, rho, air)[0]
 
-    x1n, x2n = integrators.step(kin, acc, x1, x2, dt, scheme)
+    x1n, x2n = integrators.step(kin, acc, x1, x2, dt, structure.integrator)
     xn = ca.vertcat(x1n, x2n)
     drift = equations.fn("length_error")(x1n, p)  # what the projection removes (Eqs. 12, 19)
     if plant.cables == "inelastic":
         xn = equations.projection_function()(xn, p)
     return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0], [xn, drift],
-                       ["x", "u", "u_prev", "air", "p", "a", "rho", "dt", "x2dot0"], ["x_next", "drift"])
+                       [*_PLANT_INPUTS, "dt", "x2dot0"], ["x_next", "drift"])
 
 
 def plant_step(first_f, rest_f, dynamic: bool, x, u, u_prev, air, p, a, rho, dt, r):
@@ -300,11 +306,13 @@ def plant_step(first_f, rest_f, dynamic: bool, x, u, u_prev, air, p, a, rho, dt,
 
 
 def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False) -> ca.Function:
-    """The MX step over its three parts (callables): (s, cmd, air, p, pc, a, ac, rho, c, dt)
-    -> (s_next, out); with h_sizes (the hoisted parts of step_parts_hoisted), one more input
-    h, the three parts' run-constant values one after the other."""
+    """The MX step over its three parts (callables): (STEP_INPUTS) -> (s_next, out); with
+    h_sizes (the hoisted parts of step_parts_hoisted), one more input h, the three parts'
+    run-constant values one after the other."""
     sym = _step_symbols(ca.MX)
-    s, cmd, air, p, pc, a, ac, rho, c, dt = (sym[n] for n in STEP_INPUTS)
+    s, cmd, air, rho, dt = sym["s"], sym["cmd"], sym["air"], sym["rho"], sym["dt"]
+    p, a = sym["plant_parameters"], sym["plant_aero"]
+    pc, ac, c = sym["controller_parameters"], sym["controller_aero"], sym["control_vector"]
     ins, names = [sym[n] for n in STEP_INPUTS], list(STEP_INPUTS)
     if h_sizes is not None:
         h = ca.MX.sym("h", sum(h_sizes))
@@ -329,18 +337,16 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     return ca.Function(name, ins, [s_next, out], names, ["s_next", "out"])
 
 
-def step_parts(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",
-               design: str = "quasi_steady", outputs: str = "paper") -> compiled.Parts:
-    """The step as compiled.Parts: the control law, the plant's first stage and the rest of
-    its step, joined by glue. Three parts of about 35k, 14k and 17k operations: on two
-    cores the largest compiles while the other two follow each other."""
-    name = step_name(plant, scheme, flapping, design, outputs)
+def step_parts(structure: Structure) -> compiled.Parts:
+    """The step of a structure as compiled.Parts: the control law, the plant's first stage
+    and the rest of its step, joined by glue. Three parts of about 35k, 14k and 17k
+    operations: on two cores the largest compiles while the other two follow each other."""
+    name = structure.name()
     # the largest part first: its compiler starts while the others are built
-    return compiled.Parts([lambda: control_law(design, outputs, name=f"{name}_law", options=plant.options,
-                                               rotor_model=plant.rotor_model),
-                           lambda: plant_first_stage(plant, flapping, name=f"{name}_first"),
-                           lambda: plant_rest(plant, scheme, flapping, name=f"{name}_rest")],
-                          lambda parts: _join(*parts, name, dynamic=plant.dynamic))
+    return compiled.Parts([lambda: control_law(structure, name=f"{name}_law"),
+                           lambda: plant_first_stage(structure, name=f"{name}_first"),
+                           lambda: plant_rest(structure, name=f"{name}_rest")],
+                          lambda parts: _join(*parts, name, dynamic=structure.plant.dynamic))
 
 
 def hoist(f: ca.Function) -> tuple[ca.Function, ca.Function]:
@@ -351,7 +357,7 @@ def hoist(f: ca.Function) -> tuple[ca.Function, ca.Function]:
     coefficients of the closed-form flapping (rotor.flapping_system) and anything else
     computed from the data alone, e.g. the Lock number from rho."""
     ins, names = f.sx_in(), f.name_in()
-    par_in = [(n, x) for n, x in zip(names, ins) if n in RUN_CONSTANTS]
+    par_in = [(n, x) for n, x in zip(names, ins) if n in RUN_CONSTANTS.block_names]
     ret, syms, vals = ca.extract_parametric(ca.cse(f.call(ins)), [x for _, x in par_in])
     h = ca.vertcat(*syms) if syms else ca.SX(0, 1)
     core = ca.Function(f.name(), [*ins, h], ret, [*names, "h"], f.name_out())
@@ -360,17 +366,16 @@ def hoist(f: ca.Function) -> tuple[ca.Function, ca.Function]:
     return core, par
 
 
-def step_parts_hoisted(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",
-                       design: str = "quasi_steady", outputs: str = "paper"):
+def step_parts_hoisted(structure: Structure):
     """(parts, par): the step with what depends on the run's constants alone taken out of
     it (:func:`hoist`), computed once per run instead of once per step.
 
     parts: compiled.Parts of the three hoisted parts, whose glue is the step with one more
-    input: (s, cmd, air, p, pc, a, ac, rho, c, dt, h) -> (s_next, out). par: a zero-argument
-    callable that builds the function (p, pc, a, ac, rho, c, dt) -> h (from the parts built
-    in this process if any, else it builds them)."""
-    base = step_parts(plant, scheme, flapping, design, outputs)
-    name = step_name(plant, scheme, flapping, design, outputs)
+    input: (STEP_INPUTS, h) -> (s_next, out). par: a zero-argument callable that builds the
+    function (RUN_CONSTANTS, one input each) -> h (from the parts built in this process if
+    any, else it builds them)."""
+    base = step_parts(structure)
+    name = structure.name()
     made = {}
 
     def split(k, make):
@@ -382,7 +387,7 @@ def step_parts_hoisted(plant: system.Plant, scheme: str = "paper", flapping: str
     builders = [split(k, make) for k, make in enumerate(base.parts)]
 
     def glue(cores):
-        return _join(*cores, name, [int(f.size1_in(f.n_in() - 1)) for f in cores], dynamic=plant.dynamic)
+        return _join(*cores, name, [int(f.size1_in(f.n_in() - 1)) for f in cores], dynamic=structure.plant.dynamic)
 
     def par() -> ca.Function:
         for b in builders:
@@ -390,27 +395,36 @@ def step_parts_hoisted(plant: system.Plant, scheme: str = "paper", flapping: str
         pars = [made[k][1] for k in range(len(builders))]
         syms = _step_symbols(ca.SX)
         h = ca.vertcat(*[f(*[syms[n] for n in f.name_in()]) for f in pars])
-        return ca.Function(f"{name}_par", [syms[n] for n in RUN_CONSTANTS], [h], list(RUN_CONSTANTS), ["h"])
+        names = RUN_CONSTANTS.block_names
+        return ca.Function(f"{name}_par", [syms[n] for n in names], [h], list(names), ["h"])
     return compiled.Parts(builders, glue), par
 
 
-def step_function(plant: system.Plant, scheme: str = "paper", flapping: str = "lagged",
-                  design: str = "quasi_steady", outputs: str = "paper") -> ca.Function:
-    """The control step as one CasADi function (CasADi's VM): (s, cmd, air, p, pc, a, ac,
-    rho, c, dt) -> (s_next, out)."""
-    parts = step_parts(plant, scheme, flapping, design, outputs)
+def step_function(structure: Structure) -> ca.Function:
+    """The control step of a structure as one CasADi function (CasADi's VM): (STEP_INPUTS)
+    -> (s_next, out)."""
+    parts = step_parts(structure)
     return parts.glue(parts.functions())
+
+
+def pack_constants(constants) -> np.ndarray:
+    """The run constants as one vector (RUN_CONSTANTS): a packed vector as it is, or a
+    mapping {name: value} of every block by its name."""
+    if isinstance(constants, Mapping):
+        return RUN_CONSTANTS.pack(**constants)
+    k = np.asarray(constants, float).ravel()
+    if k.size != RUN_CONSTANTS.size:
+        raise ValueError(f"the run constants: expected {RUN_CONSTANTS.size} numbers (RUN_CONSTANTS.pack(...)) "
+                         f"or a mapping of {', '.join(RUN_CONSTANTS.block_names)}, got {k.size} numbers")
+    return k
 
 
 @dataclass
 class Stepper:
-    """A compiled control step and its fused multi-step form."""
+    """The compiled control step of a structure (twinlift.model.structure.Structure) and
+    its fused multi-step form."""
 
-    plant: system.Plant
-    scheme: str = "paper"
-    flapping: str = "lagged"
-    design: str = "quasi_steady"
-    outputs: str = "paper"
+    structure: Structure = field(default_factory=Structure)
     chunk: int = 400
     jit: bool = True
     step: object = None  # a step function to use as it is (benchmarks); default: compiled
@@ -423,14 +437,17 @@ class Stepper:
     meanwhile: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
+        if not isinstance(self.structure, Structure):
+            raise TypeError(f"Stepper: expected a twinlift.model.structure.Structure, got "
+                            f"{type(self.structure).__name__}")
         t0 = time.perf_counter()
-        name = step_name(self.plant, self.scheme, self.flapping, self.design, self.outputs)
+        name, key = self.structure.name(), self.structure.key()
 
         # Only the step is compiled; the fused form maps the compiled step over a chunk in
         # CasADi's own loop (mapaccum), so a chunk is one call from Python. A cache hit
         # loads the compiled step without building its graph. What depends on the run's
         # constants alone (par) is computed once per chunk, not once per step.
-        parts, par = step_parts_hoisted(self.plant, self.scheme, self.flapping, self.design, self.outputs)
+        parts, par = step_parts_hoisted(self.structure)
         self.meanwhile_seconds = 0.0
 
         def meanwhile():
@@ -439,50 +456,52 @@ class Stepper:
                 self.meanwhile()
                 self.meanwhile_seconds = time.perf_counter() - t
         if self.jit and self.step is None:
-            self.step = compiled.compile_cached(name, self.plant.key(), lambda: parts, tiered=self.tiered,
-                                                meanwhile=meanwhile)
+            self.step = compiled.compile_cached(name, key, lambda: parts, tiered=self.tiered, meanwhile=meanwhile)
             # kept beside the step, in CasADi's VM: it runs once per chunk
-            self.par = compiled.cached_function(f"{name}_par", self.plant.key(), par)
+            self.par = compiled.cached_function(f"{name}_par", key, par)
             if self.par.size1_out(0) != self.step.size1_in(self.step.n_in() - 1):
                 raise InstallationError(f"{name}: the compiled step and its run constants in {compiled.cache_dir()} "
                                         "do not fit together; remove that folder and retry")
         else:
             if self.step is None:
-                self.step = step_function(self.plant, self.scheme, self.flapping, self.design, self.outputs)
+                self.step = step_function(self.structure)
             meanwhile()
         self.meanwhile = None
         # the time the step cost beyond the meanwhile work: about 0 but for a cache miss
         self.compile_seconds = time.perf_counter() - t0 - self.meanwhile_seconds
         K = self.chunk
-        ins = {"s": ca.MX.sym("s0", NS), "cmd": ca.MX.sym("cmds", NCMD, K),
-               "air": ca.MX.sym("airs", signals.AIR.size, K)}
-        const = {n: ca.MX.sym(n, self.step.size1_in(STEP_INPUTS.index(n))) for n in STEP_INPUTS
-                 if n not in ins}
+        s0, cmds, airs = ca.MX.sym("s0", NS), ca.MX.sym("cmds", NCMD, K), ca.MX.sym("airs", signals.AIR.size, K)
+        k = ca.MX.sym("constants", RUN_CONSTANTS.size)
+        const = RUN_CONSTANTS.unpack(k)
+        names = RUN_CONSTANTS.block_names
         acc = self.step.mapaccum("steps", K, [0], [0])
-        args = [ins["s"], ins["cmd"], ins["air"]] + [ca.repmat(const[n], 1, K) for n in RUN_CONSTANTS]
+        args = [s0, cmds, airs] + [ca.repmat(const[n], 1, K) for n in names]
         if self.par is not None:
-            args.append(ca.repmat(self.par(*[const[n] for n in RUN_CONSTANTS]), 1, K))
+            args.append(ca.repmat(self.par.call({n: const[n] for n in names})["h"], 1, K))
         S, OUT = acc(*args)
-        self.fused = ca.Function(f"fused_{name}_{K}", [ins["s"], ins["cmd"], ins["air"]] + [const[n] for n in STEP_INPUTS[3:]],
-                                 [S, OUT], ["s0", "cmds", "airs", *STEP_INPUTS[3:]], ["s", "out"])
+        self.fused = ca.Function(f"fused_{name}_{K}", [s0, cmds, airs, k], [S, OUT],
+                                 ["s0", "cmds", "airs", "constants"], ["s", "out"])
 
-    def run_steps(self, s0, cmds, airs, *const):
+    def run_steps(self, s0, cmds, airs, constants):
         """Step-by-step path: (states after each step (NS x K), outputs (NOUT x K)).
-        const: p, pc, a, ac, rho, c, dt."""
+        constants: the run constants (:func:`pack_constants`: RUN_CONSTANTS packed, or by name)."""
+        const = RUN_CONSTANTS.unpack(pack_constants(constants))
+        args = [const[n] for n in RUN_CONSTANTS.block_names]
         K = cmds.shape[1]
         S = np.empty((NS, K))
         OUT = np.empty((NOUT, K))
         s = np.asarray(s0, float)
-        h = () if self.par is None else (self.par(*const),)
+        h = () if self.par is None else (self.par.call(const)["h"],)
         for j in range(K):
-            s_next, out = self.step(s, cmds[:, j], airs[:, j], *const, *h)
+            s_next, out = self.step(s, cmds[:, j], airs[:, j], *args, *h)
             s = np.array(s_next).ravel()
             S[:, j] = s
             OUT[:, j] = np.array(out).ravel()
         return S, OUT
 
-    def run_fused(self, s0, cmds, airs, *const):
-        """Fused path: whole chunks in one compiled call (the last chunk padded).
+    def run_fused(self, s0, cmds, airs, constants):
+        """Fused path: whole chunks in one compiled call (the last chunk padded). constants:
+        as for :meth:`run_steps`.
 
         The fused function is called through CasADi's Function.buffer() on preallocated
         arrays: no conversion of arguments and results, no allocation per call."""
@@ -492,11 +511,10 @@ class Stepper:
         K = cmds.shape[1]
         S = np.empty((NS, K))
         OUT = np.empty((NOUT, K))
-        s_in, cmd_in, air_in, *const_in = b.ins
+        s_in, cmd_in, air_in, const_in = b.ins
         s_out, o_out = b.outs
         s_in[:, 0] = s0
-        for buf, val in zip(const_in, const):
-            buf[:, 0] = np.asarray(val, float).ravel()
+        const_in[:, 0] = pack_constants(constants)
         for j0 in range(0, K, self.chunk):
             n = min(self.chunk, K - j0)
             cmd_in[:, :n] = cmds[:, j0:j0 + n]

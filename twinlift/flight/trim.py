@@ -41,6 +41,7 @@ import casadi as ca
 import numpy as np
 
 from ..model import geometry, params as mb_params, system
+from ..model.structure import Structure
 from .. import signals
 from ..aero import uh60
 from ..errors import TrimError
@@ -161,7 +162,7 @@ def loaded_lengths(mb: dict, cables: str) -> dict:
     return geo
 
 
-def _equations(plant: system.Plant):
+def _equations(plant):
     """g(y; p, pg, a, rho, r4, psi_bar) = helicopter accelerations, y = (phi1, theta1, phi2,
     theta2, u); pg: the parameters with the loaded cable lengths, for the geometry; r4 the
     load position (ft), psi_bar the bar heading (rad). Kept in the compile cache as a
@@ -214,10 +215,11 @@ def _finite_params(mb: dict, rho: float) -> None:
         raise TrimError(f"the parameters are not finite: {', '.join(bad) or 'rho'}")
 
 
-def trim(plant: system.Plant, mb: dict, rho: float, load_position=(0.0, 0.0, 0.0),
+def trim(structure: Structure, mb: dict, rho: float, load_position=(0.0, 0.0, 0.0),
          psi_bar=-math.pi / 4, guess=None, tol: float = 1e-9, limits=None, aero=None,
          wind=None, velocity=(0.0, 0.0, 0.0), psi_heli=None) -> TwinTrim:
-    """The twin-lift trim. mb: multibody parameters (names of twinlift.model.params); rho
+    """The twin-lift trim of a structure (twinlift.model.structure.Structure: its plant part;
+    the trim does not fly, so the other choices do not matter). mb: multibody parameters (names of twinlift.model.params); rho
     slug/ft^3; aero: the aerodynamic data vector (default: the tables'); wind: the steady
     air input (system.still_air() layout, 36, ft/s); velocity: the common inertial velocity
     (ft/s). In still air at rest it is the Eq. 59 trim; otherwise the steady-flight trim.
@@ -226,8 +228,9 @@ def trim(plant: system.Plant, mb: dict, rho: float, load_position=(0.0, 0.0, 0.0
     against (default: the helicopter data's, paper Table 2). psi_heli: helicopter headings
     (rad; default 0, or the track when flying)."""
     _finite_params(mb, rho)
+    plant = structure.plant  # its functions are the plant's (cached by the plant part alone)
     a = system.aero_vector() if aero is None else np.asarray(aero, float)
-    plant.check(a)
+    system.check_options(plant, a)
     wind = system.still_air() if wind is None else np.asarray(wind, float)
     velocity = np.asarray(velocity, float)
     base = _trim_eq59(plant, mb, rho, load_position, psi_bar, guess, tol, limits, a)
@@ -314,7 +317,7 @@ def _steady_state_expr(q, p, load_position, psi_bar, psi_heli, velocity):
     return ca.vertcat(x1, x2)
 
 
-def _steady_functions(plant: system.Plant):
+def _steady_functions(plant):
     """(G, out) of the steady-flight trim: G(q, p, pg, a, rho, air, v, geo) -> (x2', dx2'/dq),
     out(...) -> (x, z, T, x2'); geo = (x4, y4, z4, psi3, psi1, psi2). Kept in the compile
     cache as serialized functions (structure only)."""

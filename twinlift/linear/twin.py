@@ -75,6 +75,7 @@ from scipy.linalg import block_diag
 
 from ..control import commands, sas
 from ..model import equations, params as mb_params, system
+from ..model.structure import Plant, Structure
 from .. import signals
 from ..flight import simulate
 from ..aero import uh60
@@ -207,7 +208,7 @@ class OperatingPoint:
     air_controller: np.ndarray
     ctrl: np.ndarray
     cmd: np.ndarray
-    design: str
+    controller_rotor: str   # the control law's design model (mission.controller_rotor)
     P: dict
     trim: object = None
     source: str = ""
@@ -221,9 +222,9 @@ class OperatingPoint:
         return self.rotor_model == "dynamic"
 
     @property
-    def plant(self) -> "system.Plant":
+    def plant(self) -> Plant:
         """The physical plant (its model options as run-time inputs, from ``a``)."""
-        return system.Plant(cables=self.cables, rotor_model=self.rotor_model)
+        return Plant(cables=self.cables, rotor_model=self.rotor_model)
 
 
 def operating_point(mission) -> OperatingPoint:
@@ -232,7 +233,7 @@ def operating_point(mission) -> OperatingPoint:
     m = setup.mission if setup is not None else mission
     tr = m.trim()
     c = m.config
-    ctrl = setup.ctrl if setup is not None else m.control_vector(tr)
+    ctrl = setup.control_vector if setup is not None else m.control_vector(tr)
     air_p = np.asarray(tr.air, float)
     air_c = air_p.copy() if c.atmosphere.controller_knows == "mean" else np.zeros_like(air_p)
     y0 = np.array(equations.fn("outputs")(tr.x[:signals.NX1])).ravel()
@@ -244,7 +245,7 @@ def operating_point(mission) -> OperatingPoint:
                         pc=mb_params.vector(Pc, c.system.cables), a=m.aero, rho=m.rho,
                         air_plant=air_p, air_controller=air_c, ctrl=ctrl,
                         cmd=signals.COMMAND.pack(yc=yc, ycd=ycd, ycdd=ycdd),
-                        design=c.mission.controller_rotor, P=P, trim=tr, source=m.source,
+                        controller_rotor=c.mission.controller_rotor, P=P, trim=tr, source=m.source,
                         rotor_model=c.system.rotor_model)
     if op.dynamic:
         rest = system.functions(op.plant)["rotor_rest"]
@@ -306,7 +307,7 @@ def sas_function(op: OperatingPoint) -> ca.Function:
 def law_function(op: OperatingPoint) -> ca.Function:
     """(x, u_prev, xi (14)) -> u (8, rad): the paper's controller with the SAS
     (twinlift.flight.simulate.control_law) at the trim's command, air and parameters."""
-    law = simulate.control_law(op.design, "paper", rotor_model=op.rotor_model)
+    law = simulate.control_law(Structure(plant=op.plant, controller_rotor=op.controller_rotor))
     x, up, xi = ca.MX.sym("x", signals.NX), ca.MX.sym("u_prev", signals.NU), ca.MX.sym("xi", signals.NY)
     u = law(x, up, xi, op.cmd, op.air_controller, op.pc, op.a, op.rho, op.ctrl)[0]
     return ca.Function("outer_law", [x, up, xi], [u], ["x", "u_prev", "xi"], ["u"])
@@ -631,11 +632,12 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     u_prev see them), as the "outer" loop of linearize does."""
     op = operating_point(setup)
     st = setup.stepper
-    parts = simulate.step_parts(st.plant, st.scheme, st.flapping, st.design, st.outputs)
+    parts = simulate.step_parts(st.structure)
     law_f, first_f, rest_f = parts.functions()
     s = ca.MX.sym("s", simulate.NS)
     d = ca.MX.sym("d", signals.NU)
-    p, pc, a, ac, rho, c, dt = setup.constants()
+    p, pc, a, ac = setup.plant_parameters, setup.controller_parameters, setup.plant_aero, setup.controller_aero
+    rho, c, dt = setup.rho, setup.control_vector, setup.dt
     sv = signals.CARRIED.unpack(s)
     x, u_prev, xi, r = sv["x"], sv["u_prev"], sv["xi"], sv["r"]
     air = np.zeros(signals.AIR.size)
@@ -647,19 +649,19 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     y = res[4]
     # the dynamic rotor's states are states of the step too; the quasi-steady plant carries r
     # unchanged (not a coordinate)
-    xn, rn, _, (_, T, *_) = simulate.plant_step(first_f, rest_f, st.plant.dynamic, x, u, u_prev, ai["plant"],
+    xn, rn, _, (_, T, *_) = simulate.plant_step(first_f, rest_f, st.structure.plant.dynamic, x, u, u_prev, ai["plant"],
                                                 p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(op.cmd)["yc"]
     s_next = ca.vertcat(xn, u, xi + dt * (yc - y), rn)
     out = ca.vertcat(y, T)
     F = ca.Function("dstep", [s, d], [ca.jacobian(s_next, s), ca.jacobian(s_next, d),
                                       ca.jacobian(out, s), ca.jacobian(out, d)])
-    s0 = simulate.carried_state(st.plant, op.x0, op.u0, a, rho, op.air_plant)
+    s0 = simulate.carried_state(st.structure, op.x0, op.u0, a, rho, op.air_plant)
     Phi, Gam, Cs, Ds = (np.array(v) for v in F(s0, np.zeros(signals.NU)))
     bs = tangent_basis(op.x0, op.p, op.cables, basis)
     ii = integral_outputs(op)
     n, nu, nx = bs.n, signals.NU, signals.NX
-    nr = signals.NR if st.plant.dynamic else 0
+    nr = signals.NR if st.structure.plant.dynamic else 0
     keep_xi = [nx + nu + k for k in ii]
     m = n + nu + len(ii) + nr
     T = np.zeros((simulate.NS, m))

@@ -1,7 +1,8 @@
 """The twin-lift system's model at run time (no aerodynamics, no control): the multibody
 equations of the generated functions (twinlift.model.equations), the multibody parameters
-(params), the Eq. 59 geometry (geometry) and the full plant, multibody model plus each
-body's aerodynamic wrench (system).
+(params), the Eq. 59 geometry (geometry), the full plant, multibody model plus each
+body's aerodynamic wrench (system), and the structure: every choice that changes the
+equations (structure.Structure, with its plant part structure.Plant).
 
 The multibody API is importable from the package, as it was when the package was one
 module::

@@ -22,14 +22,13 @@ component's aerodynamics see its velocity relative to that air.
 
 Symbolic inputs: x (48), u (8), z (2 x NZ), p (the multibody parameters), a (the aerodynamic
 data, AERO below), rho (air density, slug/ft^3), air (36). Every number is an input: a
-change of data never rebuilds or recompiles a function; only the structure (a ``Plant``:
-the cable model) does.
+change of data never rebuilds or recompiles a function; only the structure does (a
+twinlift.model.structure.Plant: cables, rotor model, model options; ``functions(plant)``).
 """
 
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -73,76 +72,40 @@ def body_rotations(x1):
     return [R[3 * n:3 * n + 3, :] for n in range(4)]
 
 
-ROTOR_MODELS = ("quasi_steady", "dynamic")
+def options_of(a) -> tuple:
+    """((name, value), ...) of the UH-60 model options (uh60.MODEL_OPTIONS) in the aerodynamic
+    data vector `a` (AERO): what structure.Plant.of folds into a plant."""
+    a = np.asarray(a, float).ravel()
+    return tuple((n, float(a[_OPTION_INDEX[n]])) for n in uh60.MODEL_OPTIONS)
 
 
-@dataclass(frozen=True)
-class Plant:
-    """The structure of the system: what changes the equations, not the numbers.
-
-    cables: "inelastic" (the paper's results) or "elastic" (Eq. 29).
-    options: ((name, value), ...) of the UH-60 model options (uh60.MODEL_OPTIONS: entries
-    of the aerodynamic data that choose between equations), folded into the functions
-    built for this plant: the entries of an aerodynamic data vector `a` at these places
-    are then ignored (:meth:`check` refuses a vector that disagrees). None (default): the
-    options are run-time inputs like every other entry (correct for any `a`, slower).
-    A mission's plant has its options (:meth:`of`)."""
-
-    cables: str = "inelastic"
-    options: tuple | None = None
-    #: "quasi_steady" (the paper's rotor, Eqs. 39-41) or "dynamic": each main rotor's
-    #: Pitt-Peters inflow and tip-path plane as states (uh60.main_rotor_dynamics, carried in
-    #: the step's s as "r"); the dynamic plant's steady state, and so its trim, is the
-    #: quasi-steady rotor with the steady inflow gradient and the moment forcing
-    #: (uh60.DYNAMIC_STEADY_OPTIONS), which its quasi-steady functions (rotor_state, xdot,
-    #: affine_qs: the trim's) therefore use
-    rotor_model: str = "quasi_steady"
-
-    def __post_init__(self):
-        if self.rotor_model not in ROTOR_MODELS:
-            raise ValueError(f"rotor_model must be one of {ROTOR_MODELS}, got {self.rotor_model!r}")
-
-    @classmethod
-    def of(cls, cables: str, a, rotor_model: str = "quasi_steady") -> "Plant":
-        """The plant with the model options of the aerodynamic data vector `a` (AERO)."""
-        a = np.asarray(a, float).ravel()
-        return cls(cables, tuple((n, float(a[_OPTION_INDEX[n]])) for n in uh60.MODEL_OPTIONS), rotor_model)
-
-    @property
-    def dynamic(self) -> bool:
-        return self.rotor_model == "dynamic"
-
-    def key(self) -> str:
-        """What the compiled code depends on besides its options (the compile cache key)."""
-        rm = ";rotor_model=dynamic" if self.dynamic else ""
-        if self.options is None:
-            return f"cables={self.cables}{rm}"
-        return f"cables={self.cables}{rm};" + ",".join(f"{n}={v!r}" for n, v in self.options)
-
-    def aero(self, a):
-        """The aerodynamic data vector `a` (symbolic) with the options' entries replaced by
-        this plant's values (unchanged when options is None)."""
-        if self.options is None and not self.dynamic:
-            return a
-        b = (ca.MX if isinstance(a, ca.MX) else ca.SX)(a)  # a copy: the caller's symbol stays as it is
-        for n, v in self.options or ():
+def fold_options(plant, a):
+    """The aerodynamic data vector `a` (symbolic) as the functions of `plant` (a
+    structure.Plant) see it: its model options' entries replaced by the plant's values, and
+    for the dynamic rotor the entries of its quasi-steady limit (uh60.DYNAMIC_STEADY_OPTIONS: its
+    quasi-steady functions are its steady state's); `a` itself when there is nothing to fold."""
+    if plant.options is None and not plant.dynamic:
+        return a
+    b = (ca.MX if isinstance(a, ca.MX) else ca.SX)(a)  # a copy: the caller's symbol stays as it is
+    for n, v in plant.options or ():
+        b[_OPTION_INDEX[n]] = v
+    if plant.dynamic:
+        for n, v in uh60.DYNAMIC_STEADY_OPTIONS.items():
             b[_OPTION_INDEX[n]] = v
-        if self.dynamic:  # the quasi-steady limit of the dynamic rotor
-            for n, v in uh60.DYNAMIC_STEADY_OPTIONS.items():
-                b[_OPTION_INDEX[n]] = v
-        return b
+    return b
 
-    def check(self, a, what: str = "the aerodynamic data") -> None:
-        """Raise ValueError if the numeric vector `a` has other model options than this plant
-        (its functions would silently ignore them)."""
-        if self.options is None:
-            return
-        a = np.asarray(a, float).ravel()
-        wrong = [f"{n} = {a[_OPTION_INDEX[n]]:g} (the plant's: {v:g})" for n, v in self.options
-                 if a[_OPTION_INDEX[n]] != v]
-        if wrong:
-            raise ValueError(f"{what} has other model options than the plant built for them: "
-                             f"{'; '.join(wrong)}; build the plant with system.Plant.of(cables, a)")
+
+def check_options(plant, a, what: str = "the aerodynamic data") -> None:
+    """Raise ValueError if the numeric vector `a` has other model options than `plant` (a
+    structure.Plant; its functions would silently ignore them)."""
+    if plant.options is None:
+        return
+    a = np.asarray(a, float).ravel()
+    wrong = [f"{n} = {a[_OPTION_INDEX[n]]:g} (the plant's: {v:g})" for n, v in plant.options
+             if a[_OPTION_INDEX[n]] != v]
+    if wrong:
+        raise ValueError(f"{what} has other model options than the plant built for them: "
+                         f"{'; '.join(wrong)}; build the plant with structure.Plant.of(cables, a)")
 
 
 def _symbols():
@@ -225,7 +188,7 @@ class _Functions:
     """The system's functions for one plant, each built on first use (a compiled closed
     loop found in the cache needs none of them; the trim needs two)."""
 
-    def __init__(self, plant: Plant):
+    def __init__(self, plant):
         self.plant = plant
         self._made = {}
 
@@ -240,39 +203,39 @@ class _Functions:
 
     def _rotor_state(self):
         x, u, _, _, a, rho, air = _symbols()
-        ae = self.plant.aero(a)
+        ae = fold_options(self.plant, a)
         return ca.Function("rotor_state", [x, u, a, rho, air], [rotor_state_expr(x, u, ae, rho, air)],
                            ["x", "u", "a", "rho", "air"], ["z"])
 
     def _wrench(self):
         x, u, z, _, a, rho, air = _symbols()
-        w, power = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
+        w, power = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air)
         return ca.Function("wrench", [x, u, z, a, rho, air], [w, power],
                            ["x", "u", "z", "a", "rho", "air"], ["w", "power"])
 
     def _rotor_dynamics(self):
         x, u, _, p, a, rho, air = _symbols()
         r = ca.SX.sym("r", signals.NR)
-        rd, z, hm = rotor_dynamics_expr(x, u, r, self.plant.aero(a), rho, air)
+        rd, z, hm = rotor_dynamics_expr(x, u, r, fold_options(self.plant, a), rho, air)
         return ca.Function("rotor_dynamics", [x, u, r, a, rho, air], [rd, z, hm],
                            ["x", "u", "r", "a", "rho", "air"], ["r_dot", "z", "harmonics"])
 
     def _rotor_rest(self):
         x, u, _, _, a, rho, air = _symbols()
-        return ca.Function("rotor_rest", [x, u, a, rho, air], [rotor_rest_expr(x, u, self.plant.aero(a), rho, air)],
+        return ca.Function("rotor_rest", [x, u, a, rho, air], [rotor_rest_expr(x, u, fold_options(self.plant, a), rho, air)],
                            ["x", "u", "a", "rho", "air"], ["r"])
 
     def _accel_h(self):
         x, u, z, p, a, rho, air = _symbols()
         hm = ca.SX.sym("harmonics", 4)
-        w, power = wrench_expr(x, u, z, self.plant.aero(a), rho, air, hm)
+        w, power = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air, hm)
         x2dot, T = equations.accelerations(x, w, p, self.plant.cables)
         return ca.Function("accel_h", [x, u, z, hm, p, a, rho, air], [x2dot, T, w, power],
                            ["x", "u", "z", "harmonics", "p", "a", "rho", "air"], ["x2dot", "T", "w", "power"])
 
     def _affine(self):
         x, u, z, p, a, rho, air = _symbols()
-        w, _ = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
+        w, _ = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air)
         r_u = equations.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
         M = equations.fn("M", self.plant.cables)(x[:signals.NX1], p)
         S = ca.jacobian(r_u, u)
@@ -283,7 +246,7 @@ class _Functions:
     def _affine_qs(self):
         # Eq. 38 with the quasi-steady rotor state of Eq. 39 substituted, linearized about u
         x, u, _, p, a, rho, air = _symbols()
-        ae = self.plant.aero(a)
+        ae = fold_options(self.plant, a)
         zs = rotor_state_expr(x, u, ae, rho, air)
         w, _ = wrench_expr(x, u, zs, ae, rho, air)
         r_qs = equations.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
@@ -295,14 +258,14 @@ class _Functions:
 
     def _accel(self):
         x, u, z, p, a, rho, air = _symbols()
-        w, _ = wrench_expr(x, u, z, self.plant.aero(a), rho, air)
+        w, _ = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air)
         x2dot, T = equations.accelerations(x, w, p, self.plant.cables)
         return ca.Function("accel", [x, u, z, p, a, rho, air], [x2dot, T],
                            ["x", "u", "z", "p", "a", "rho", "air"], ["x2dot", "T"])
 
     def _xdot(self):
         x, u, _, p, a, rho, air = _symbols()
-        ae = self.plant.aero(a)
+        ae = fold_options(self.plant, a)
         zs = rotor_state_expr(x, u, ae, rho, air)
         w, _ = wrench_expr(x, u, zs, ae, rho, air)
         xd, T = equations.xdot_expr(x, w, p, self.plant.cables)
@@ -310,10 +273,10 @@ class _Functions:
                            ["x", "u", "p", "a", "rho", "air"], ["xdot", "T", "z"])
 
 
-@functools.lru_cache(maxsize=8)
-def functions(plant: Plant) -> _Functions:
-    """The system's CasADi functions for this plant (SX, CasADi VM; compile as needed),
-    each built on first use:
+def functions(structure) -> _Functions:
+    """The system's CasADi functions for a twinlift.model.structure.Structure or its plant
+    part (``structure.plant``, by which alone they are cached: another integrator or design
+    model builds none of them again; SX, CasADi VM; compile as needed), each built on first use:
 
     rotor_state (x, u, a, rho, air) -> z
     wrench      (x, u, z, a, rho, air) -> (w, power)
@@ -326,6 +289,11 @@ def functions(plant: Plant) -> _Functions:
     rotor_rest  (x, u, a, rho, air) -> r                 their states at rest
     accel_h     (x, u, z, harmonics, p, a, rho, air) -> (x2dot, T, w, power)   with inflow harmonics
     """
+    return _plant_functions(getattr(structure, "plant", structure))
+
+
+@functools.lru_cache(maxsize=8)
+def _plant_functions(plant) -> _Functions:
     return _Functions(plant)
 
 
@@ -334,15 +302,17 @@ def still_air() -> np.ndarray:
     return np.zeros(signals.NAIR)
 
 
-def evaluate(plant: Plant, x, u, mb: dict, aero=None, rho: float = 0.0023769, z=None, air=None):
-    """Numeric (xdot, T, z) of the physical model (z from u unless given).
+def evaluate(plant, x, u, mb: dict, aero=None, rho: float = 0.0023769, z=None, air=None):
+    """Numeric (xdot, T, z) of the physical model of a plant (structure.Plant; z from u unless given).
 
     mb: multibody parameters (names of twinlift.model.params); aero: the aerodynamic data vector
-    (default: the tables' values); air: the air velocity input (default: still air)."""
+    (default: the tables' values); air: the air velocity input (default: still air). plant: a
+    Structure's plant part (or the Structure)."""
+    plant = getattr(plant, "plant", plant)
     f = functions(plant)
     p = mb_params.vector(mb, plant.cables)
     a = aero_vector() if aero is None else np.asarray(aero, float)
-    plant.check(a)
+    check_options(plant, a)
     air = still_air() if air is None else np.asarray(air, float)
     if z is None:
         xd, T, zz = f["xdot"](x, u, p, a, rho, air)

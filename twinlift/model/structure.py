@@ -1,0 +1,158 @@
+"""The structure of a twin-lift simulation: every choice that changes the equations, in one object.
+
+A :class:`Structure` holds what the compiled functions are built from, not the numbers they
+are fed (masses, coefficients, the wind and the seeds are inputs: changing them never
+recompiles). It is frozen (hashable: function caches are keyed by it) and passed whole to
+everything that builds functions: the control law, the plant's step, the compiled step and
+its cache entry (``Structure.name()``, ``Structure.key()``), the trim and the linear models.
+
+Its plant part, :class:`Plant` (``structure.plant``), is what the system's functions
+(twinlift.model.system.functions) are built from, and they are cached by it alone: a change
+of the integrator or of the controller's design model rebuilds none of them.
+
+Each field's name is the mission file's key and its values are the vocabulary's
+(twinlift.vocabulary), from the YAML to the compile cache's key:
+
+    Structure.plant.cables       system.cables              (Eq. 29 for "elastic")
+    Structure.plant.rotor_model  system.rotor_model
+    Structure.plant.options      system.aero.uh60's model options (uh60.yaml ``option: true``)
+    Structure.integrator         mission.integrator
+    Structure.plant_flapping     mission.plant_flapping
+    Structure.controller_rotor   mission.controller_rotor
+    Structure.outputs            (Python only: the trim's hold loop)
+
+``twinlift.Mission.structure`` is a mission's. A new choice is one field: on :class:`Plant`
+if the plant's system functions depend on it (rotor-speed states, say), on
+:class:`Structure` if only the step does (a controller's kind, a sensor delay); ``key()``
+takes every field, so the compile cache follows without a change here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from .. import vocabulary
+from ..errors import ConfigError
+from ..vocabulary import Cables, ControllerRotor, Integrator, Outputs, PlantFlapping, RotorModel
+
+
+def _extra_fields(obj, skip: tuple) -> list[str]:
+    """"name=value" of obj's dataclass fields beyond skip whose value is not the default."""
+    out = []
+    for f in dataclasses.fields(obj):
+        v = getattr(obj, f.name)
+        if f.name not in skip and v != f.default:
+            out.append(f"{f.name}={v}")
+    return out
+
+
+@dataclass(frozen=True)
+class Plant:
+    """The plant's part of a :class:`Structure`: what the system's functions are built from.
+
+    cables: "inelastic" (the paper's results) or "elastic" (Eq. 29).
+    rotor_model: "quasi_steady" (the paper's rotor, Eqs. 39-41) or "dynamic": each main
+    rotor's Pitt-Peters inflow and tip-path plane as states (uh60.main_rotor_dynamics,
+    carried in the step's s as "r"); its steady state, and so its trim, is the quasi-steady
+    rotor of its quasi-steady limit (uh60.DYNAMIC_STEADY_OPTIONS: the steady inflow gradient
+    with the moment forcing), which its quasi-steady functions (rotor_state, xdot,
+    affine_qs: the trim's) therefore use.
+    options: ((name, value), ...) of the UH-60 model options (twinlift.vocabulary.model_options:
+    entries of the aerodynamic data that choose between equations), folded into the
+    functions built for this plant: the entries of an aerodynamic data vector at these
+    places are then ignored (twinlift.model.system.check_options refuses a vector that
+    disagrees). None (default): the options are run-time inputs like every other entry
+    (correct for any data, slower). A mission's plant has its options (:meth:`of`)."""
+
+    cables: Cables = "inelastic"
+    rotor_model: RotorModel = "quasi_steady"
+    options: tuple | None = None
+
+    def __post_init__(self):
+        vocabulary.check("cables", self.cables, vocabulary.CABLES)
+        vocabulary.check("rotor_model", self.rotor_model, vocabulary.ROTOR_MODELS)
+        if self.options is not None:
+            known = vocabulary.model_options()
+            try:
+                opts = tuple((str(n), float(v)) for n, v in self.options)
+            except (TypeError, ValueError):
+                raise ConfigError(f"options: expected ((name, value), ...) of the model options "
+                                  f"({', '.join(known)}), got {self.options!r}") from None
+            bad = [n for n, _ in opts if n not in known]
+            if bad:
+                raise ConfigError(f"options: {', '.join(bad)} not a model option (those of uh60.yaml "
+                                  f"marked option: true: {', '.join(known)})")
+            # in the file's order: the same options give the same key
+            object.__setattr__(self, "options", tuple(sorted(opts, key=lambda o: known.index(o[0]))))
+
+    @classmethod
+    def of(cls, cables: str, a, rotor_model: str = "quasi_steady") -> "Plant":
+        """The plant with the model options of the aerodynamic data vector `a` (system.AERO)."""
+        from .system import options_of  # the data vector's layout is the system's
+        return cls(cables, rotor_model, options_of(a))
+
+    @property
+    def dynamic(self) -> bool:
+        return self.rotor_model == "dynamic"
+
+    def key(self) -> str:
+        """The compile cache's key of the functions built for this plant: ``cables=...``, then
+        every other field that is not its default (``;rotor_model=dynamic``), then the options'
+        values (``;tail_wake_model=0.0,...``)."""
+        key = ";".join([f"cables={self.cables}", *_extra_fields(self, ("cables", "options"))])
+        if self.options is None:
+            return key
+        return f"{key};" + ",".join(f"{n}={v!r}" for n, v in self.options)
+
+
+@dataclass(frozen=True)
+class Structure:
+    """Every choice that changes the equations of a closed-loop step (module docstring).
+
+    plant: the plant's part (:class:`Plant`: cables, rotor model, model options).
+    integrator: "paper" (the paper's predictor-corrector) or "rk4" (twinlift.flight.integrators).
+    plant_flapping: the quasi-steady plant's rotor state within a step: "lagged" (Eq. 41: it
+    follows the previous step's control) or "physical" (Eq. 39: it follows the control);
+    the dynamic rotor's flapping is a state, and it takes the default.
+    controller_rotor: the control law's design model: "quasi_steady" (Eq. 38 with Eq. 39
+    substituted, linearized about the lagged control) or "frozen" (Eq. 41 read literally:
+    S with the rotor state held; twinlift.flight.simulate.control_law).
+    outputs: the law's outputs: "paper" (Eq. 50) or "attachment" (the helicopters' c.g.s
+    replaced by their attachment points: the trim's hold loop)."""
+
+    plant: Plant = field(default_factory=Plant)
+    integrator: Integrator = "paper"
+    plant_flapping: PlantFlapping = "lagged"
+    controller_rotor: ControllerRotor = "quasi_steady"
+    outputs: Outputs = "paper"
+
+    def __post_init__(self):
+        if not isinstance(self.plant, Plant):
+            raise ConfigError(f"plant: expected a twinlift.model.structure.Plant, got {type(self.plant).__name__}")
+        vocabulary.check("integrator", self.integrator, vocabulary.INTEGRATORS)
+        vocabulary.check("plant_flapping", self.plant_flapping, vocabulary.PLANT_FLAPPING)
+        vocabulary.check("controller_rotor", self.controller_rotor, vocabulary.CONTROLLER_ROTORS)
+        vocabulary.check("outputs", self.outputs, vocabulary.OUTPUT_SETS)
+
+    def name(self) -> str:
+        """The compiled step's name: ``step_<cables>_<integrator>_<plant_flapping>_<controller_rotor>_<outputs>``
+        (``dynamic`` in the flapping's place for the dynamic rotor, whose flapping is a state)."""
+        p = self.plant
+        flapping = "dynamic" if p.dynamic else self.plant_flapping
+        return f"step_{p.cables}_{self.integrator}_{flapping}_{self.controller_rotor}_{self.outputs}"
+
+    def key(self) -> str:
+        """The compile cache's key of the step: the plant's key, then every other field
+        (``;integrator=paper;plant_flapping=lagged;...``)."""
+        rest = [f"{f.name}={getattr(self, f.name)}" for f in dataclasses.fields(self) if f.name != "plant"]
+        return ";".join([self.plant.key(), *rest])
+
+    def replace(self, **changes) -> "Structure":
+        """A copy with some fields changed (the plant's fields by their names too:
+        ``s.replace(cables="elastic", integrator="rk4")``)."""
+        plant_names = {f.name for f in dataclasses.fields(Plant)}
+        plant = {k: changes.pop(k) for k in list(changes) if k in plant_names}
+        if plant:
+            changes["plant"] = dataclasses.replace(changes.get("plant", self.plant), **plant)
+        return dataclasses.replace(self, **changes)
