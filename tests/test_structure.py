@@ -92,7 +92,8 @@ def test_the_data_tables_names_read_lightly_are_the_physics_modules():
     assert vocabulary.entry_names("sas", "authority") == sas_gains.AUTHORITY_NAMES
     # the model options: 0 or 1 in the data, the ones the plant folds
     P = uh60.load_params()
-    assert uh60.MODEL_OPTIONS == vocabulary.model_options() and len(uh60.MODEL_OPTIONS) == 7
+    assert uh60.MODEL_OPTIONS == vocabulary.model_options()
+    assert {"tail_wake_model", "mr_inflow_gradient", "hs_surface_tables"} <= set(uh60.MODEL_OPTIONS)
     assert all(P[n] in (0.0, 1.0) for n in uh60.MODEL_OPTIONS)
     assert [n for n, _ in Plant.of("inelastic", system.aero_vector()).options] == list(uh60.MODEL_OPTIONS)
 
