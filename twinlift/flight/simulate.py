@@ -2,7 +2,7 @@
 
 A step (fixed dt, control held over it):
   1. the controller's rotor state z_c from the lagged control u(t - dt) (Eq. 41), with the
-     controller's model (its parameters pc, ac and the air it knows of);
+     controller's model (its controller_parameters, controller_aero and the air it knows of);
   2. SAS, u_in = u_trim + L d_delta (Eqs. 43-45);
   3. M, r, S of Eq. 38 linearized about the lagged control (controller_rotor "quasi_steady";
      or at fixed z_c, controller_rotor "frozen"); r~ = r + S u_in; D, f* (Eq. 56); v (Eq. 58);
