@@ -269,9 +269,10 @@ def _chunk(n=10, cables="inelastic", **limits):
     from twinlift import signals
     from twinlift.config.schema import Failure
     from twinlift.flight.monitor import Monitor
+    from twinlift.model.structure import Plant, Structure
     setup = SimpleNamespace(cfg=SimpleNamespace(mission=SimpleNamespace(failure=Failure(**limits))),
                             gains={"K_P": np.ones(signals.NY)}, trim=SimpleNamespace(x=np.zeros(signals.NX)),
-                            plant=SimpleNamespace(cables=cables), dt=0.0125)
+                            structure=Structure(Plant(cables)), dt=0.0125)
     out = {"u": np.zeros((signals.NU, n)), "sigma_min": np.ones(n), "length_error": np.zeros((4, n)),
            "T": np.full((4, n), 5000.0), "power": np.full((4, n), 550.0 * 100), "saturated": np.zeros((signals.NU, n))}
     return Monitor(setup), np.arange(n) * 0.0125, np.zeros((signals.NX, n)), out, np.zeros((signals.NY, n))
