@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from twinlift import Mission, linear  # noqa: E402
-from twinlift.linear import modes  # noqa: E402
+from twinlift.linear import modal  # noqa: E402
 from twinlift.examples import path as example  # noqa: E402
 
 DOC = ROOT / "docs" / "modes.md"
@@ -36,12 +36,12 @@ BLOCK = re.compile(r"(<!-- modes:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /mode
 def hover():
     m = Mission.from_yaml(example("paper_mission.yaml"), ["output.figures=false"])
     lins = linear.linearize_all(m)
-    return m, lins, {lp: modes.modes(lin) for lp, lin in lins.items()}
+    return m, lins, {lp: modal.modes(lin) for lp, lin in lins.items()}
 
 
 def blocks(lins, tables) -> dict:
     """name -> the markdown each docs/modes.md block holds."""
-    out = {lp: modes.table(tables[lp]) + "\n" for lp in tables}
+    out = {lp: modal.table(tables[lp]) + "\n" for lp in tables}
     lin = lins["bare"]
     out["basis"] = (f"States: {lin.basis.n} of 48 (dependent: {', '.join(lin.basis.dependent)}); "
                     f"outer loop {lins['outer'].n_states} with the integral states "
@@ -81,10 +81,10 @@ def main(argv=None) -> int:
         return 0
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    modes.plot(lins, out / "modes_hover.png", tables)
-    (out / "modes_hover.json").write_text(json.dumps({lp: modes.to_json(t) for lp, t in tables.items()}, indent=1))
+    modal.plot(lins, out / "modes_hover.png", tables)
+    (out / "modes_hover.json").write_text(json.dumps({lp: modal.to_json(t) for lp, t in tables.items()}, indent=1))
     for lp, t in tables.items():
-        print(modes.table(t, title=lp), "\n")
+        print(modal.table(t, title=lp), "\n")
     if not args.quick:
         setup = m.prepare()
         step = linear.linearize_step(setup)
@@ -113,9 +113,9 @@ def main(argv=None) -> int:
         print(np.round(np.sort_complex(slow[slow.imag >= -1e-9]), 4))
         em = Mission.from_yaml(example("elastic_cables.yaml"), ["output.figures=false"])
         el = linear.linearize_all(em)
-        (out / "modes_elastic.json").write_text(json.dumps({lp: modes.to_json(modes.modes(v)) for lp, v in el.items()},
+        (out / "modes_elastic.json").write_text(json.dumps({lp: modal.to_json(modal.modes(v)) for lp, v in el.items()},
                                                            indent=1))
-        print(modes.table(modes.modes(el["outer"]), title="elastic cables, outer loop"))
+        print(modal.table(modal.modes(el["outer"]), title="elastic cables, outer loop"))
     if args.write_docs:
         DOC.write_text(update_doc(DOC.read_text(), new))
         print(f"rewrote the tables of {DOC}")

@@ -1,4 +1,4 @@
-"""Twin-lift linearization (twinlift.linear) and modes (twinlift.linear.modes), docs/modes.md.
+"""Twin-lift linearization (twinlift.linear) and modes (twinlift.linear.modal), docs/modes.md.
 
 Fast tier (about 40 s): the reduced model's size and basis independence, the linear model
 against the nonlinear continuous closed loop (RK4 with projection) for the three loops,
@@ -255,44 +255,44 @@ def test_step_and_continuous_roots_agree_but_for_the_lag(step_lin, lins):
 # ------------------------------------------------------------------------------ modes
 
 def test_mode_coordinates_span_the_configuration(lins):
-    from twinlift.linear import modes
+    from twinlift.linear import modal
     lin = lins["bare"]
-    W = modes.coordinate_matrix(lin.x0)
+    W = modal.coordinate_matrix(lin.x0)
     assert W.shape == (20, 24)
     assert np.linalg.matrix_rank(W @ lin.basis.T[:24, :20]) == 20
 
 
 def test_mode_names_from_synthetic_shapes():
-    from twinlift.linear import modes
-    keys = list(modes.COORDINATES)
+    from twinlift.linear import modal
+    keys = list(modal.COORDINATES)
 
     def c(**kw):
         v = np.zeros(len(keys), complex)
         for k, val in kw.items():
             v[keys.index(k)] = val
         return v
-    assert modes.name_of(-0.01 + 0.4j, c(pend_across=1.0)) == "load pendulum (across the bar) oscillation"
-    assert modes.name_of(0.4, c(sep_along=1.0, psi3=0.3)) == "drift-apart divergence"
-    assert modes.name_of(-0.5, c(psi3=1.0)) == "bar yaw subsidence"
-    assert modes.name_of(-2 + 2j, c(phi1=1.0, phi2=-0.9)) == "helicopter roll (opposed) oscillation"
-    assert modes.name_of(-2 + 2j, c(phi1=1.0, phi2=0.9)) == "helicopter roll (in phase) oscillation"
-    assert modes.name_of(0.05 + 0.3j, c(trans_along=1.0, pend_along=0.6)) == \
+    assert modal.name_of(-0.01 + 0.4j, c(pend_across=1.0)) == "load pendulum (across the bar) oscillation"
+    assert modal.name_of(0.4, c(sep_along=1.0, psi3=0.3)) == "drift-apart divergence"
+    assert modal.name_of(-0.5, c(psi3=1.0)) == "bar yaw subsidence"
+    assert modal.name_of(-2 + 2j, c(phi1=1.0, phi2=-0.9)) == "helicopter roll (opposed) oscillation"
+    assert modal.name_of(-2 + 2j, c(phi1=1.0, phi2=0.9)) == "helicopter roll (in phase) oscillation"
+    assert modal.name_of(0.05 + 0.3j, c(trans_along=1.0, pend_along=0.6)) == \
         "translation (along the bar) unstable oscillation with load pendulum (along the bar)"
-    assert modes.name_of(0j, c(psi1=1.0)) == "helicopter yaw (helicopter 1) (neutral)"
+    assert modal.name_of(0j, c(psi1=1.0)) == "helicopter yaw (helicopter 1) (neutral)"
 
 
 def test_hover_mode_names(lins):
     """The modes of the paper's hover that docs/modes.md discusses, found by name."""
-    from twinlift.linear import modes
-    bare, sas, outer = (modes.modes(lins[k]) for k in ("bare", "sas", "outer"))
-    drift = modes.find(bare, "drift-apart divergence")
+    from twinlift.linear import modal
+    bare, sas, outer = (modal.modes(lins[k]) for k in ("bare", "sas", "outer"))
+    drift = modal.find(bare, "drift-apart divergence")
     assert 0.3 < drift.eig.real < 0.5 and drift.t_double < 3
     assert [m.name for m in bare if m.eig.real > 0][-1].startswith("drift-apart")
     assert sum(m.eig.real > 0 for m in bare) == 3    # 5 unstable roots: 2 pairs and the drift-apart
     unstable_sas = [m for m in sas if m.eig.real > 0]
     assert len(unstable_sas) == 1 and unstable_sas[0].name == "bar yaw divergence"
     assert all(m.eig.real < 1e-6 for m in outer)     # the outer loop is stable (neutral roots aside)
-    assert modes.find(outer, "neutral").multiplicity == 6
+    assert modal.find(outer, "neutral").multiplicity == 6
     # the suspension's high-frequency modes, against the fixed-hook estimates of
     # atmosphere-and-envelope.md section 4 (3.58, 5.91 rad/s across, 6.69 along)
     for ml in (bare, sas, outer):
@@ -304,9 +304,9 @@ def test_hover_mode_names(lins):
 def test_slow_load_swing_is_a_lightly_damped_closed_loop_mode(lins):
     """The paper's closed loop: the load's slow swing (period about 14 s, half-life 20-70 s
     after a 100-ft move, scripts/swing_damping.py) is a lightly damped mode."""
-    from twinlift.linear import modes
-    ml = modes.modes(lins["outer"])
-    swing = modes.slowest_oscillation(ml, "load pendulum", max_zeta=0.1)
+    from twinlift.linear import modal
+    ml = modal.modes(lins["outer"])
+    swing = modal.slowest_oscillation(ml, "load pendulum", max_zeta=0.1)
     assert 12 < swing.period < 20 and 20 < swing.t_half < 100 and swing.zeta < 0.05
     assert swing.shares["load pendulum"] > 0.1 and "load pendulum" in swing.name
     print(f"slow swing: {swing.eig:.4f}, period {swing.period:.1f} s, half-life {swing.t_half:.1f} s, {swing.name}")
@@ -315,10 +315,10 @@ def test_slow_load_swing_is_a_lightly_damped_closed_loop_mode(lins):
 def test_docs_modes_tables_are_current(lins):
     """docs/modes.md quotes the tables the code gives (scripts/modes_figure.py --write-docs)."""
     import sys
-    from twinlift.linear import modes
+    from twinlift.linear import modal
     sys.path.insert(0, str(ROOT / "scripts"))
     import modes_figure
-    new = modes_figure.blocks(lins, {lp: modes.modes(lin) for lp, lin in lins.items()})
+    new = modes_figure.blocks(lins, {lp: modal.modes(lin) for lp, lin in lins.items()})
     text = modes_figure.DOC.read_text()
 
     assert modes_figure.comparable(modes_figure.update_doc(text, new)) == modes_figure.comparable(text), "run python scripts/modes_figure.py --write-docs"
@@ -447,9 +447,9 @@ def test_the_dynamic_rotor_continuous_loop_has_the_steps_unstable_pitch_pair(dyn
     (+0.55 and +0.52 /s at 2.82 rad/s; tests/test_mission.py): here +0.53 and +0.51 /s at
     2.85 rad/s, named as the helicopters' pitch with the rotor flapping; the quasi-steady
     plant's continuous loop has none (test_hover_mode_names)."""
-    from twinlift.linear import modes
+    from twinlift.linear import modal
     _, _, lins = dynamic
-    ml = modes.modes(lins["outer"])
+    ml = modal.modes(lins["outer"])
     bad = [md for md in ml if md.eig.real > 0.05]
     assert len(bad) == 2
     for md in bad:
@@ -506,12 +506,12 @@ def test_the_nonlinear_loop_check_refuses_the_dynamic_rotor(dynamic):
 @pytest.mark.slow
 def test_elastic_cables_keep_all_48_states():
     from twinlift import Mission, linear
-    from twinlift.linear import modes
+    from twinlift.linear import modal
     m = Mission.from_yaml(EX / "elastic_cables.yaml")
     op = linear.operating_point(m)
     lin = linear.linearize(m, "sas", op=op)
     assert lin.n_states == 48 and lin.basis.kind == "full"
-    ml = modes.modes(lin)
+    ml = modal.modes(lin)
     assert any("cable stretch" in x.name for x in ml)
     # the cables' modes reach 140 rad/s: RK4 needs 1 ms to follow them (at 2.5 ms the tension
     # outputs are 12 % off, the linear model is not)

@@ -26,7 +26,7 @@ OLD_NAMES = {
     "twinlift.controller": "twinlift.control.feedback",
     "twinlift.linearize": "twinlift.linear.single",
     "twinlift.mission": "twinlift.flight.mission",
-    "twinlift.modes": "twinlift.linear.modes",
+    "twinlift.modes": "twinlift.linear.modal",
     "twinlift.outdir": "twinlift.io.outdir",
     "twinlift.params": "twinlift.model.params",
     "twinlift.plots": "twinlift.io.plots",

@@ -1,6 +1,6 @@
 """Linear models about a trim: one UH-60A (twinlift.linear.single), the twin-lift system
 (twinlift.linear.twin: bare airframe, SAS, the paper's outer loop; the compiled step's
-discrete linearization) and the twin-lift system's modes (twinlift.linear.modes).
+discrete linearization) and the twin-lift system's modes (twinlift.linear.modal).
 
 The twin-lift names are importable from the package, as they were when it was one
 module::
