@@ -36,12 +36,12 @@ BLOCK = re.compile(r"(<!-- modes:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /mode
 def hover():
     m = Mission.from_yaml(example("paper_mission.yaml"), ["output.figures=false"])
     lins = linear.linearize_all(m)
-    return m, lins, {lp: modal.modes(lin) for lp, lin in lins.items()}
+    return m, lins, {lp: linear.modes(lin) for lp, lin in lins.items()}
 
 
 def blocks(lins, tables) -> dict:
     """name -> the markdown each docs/modes.md block holds."""
-    out = {lp: modal.table(tables[lp]) + "\n" for lp in tables}
+    out = {lp: linear.table(tables[lp]) + "\n" for lp in tables}
     lin = lins["bare"]
     out["basis"] = (f"States: {lin.basis.n} of 48 (dependent: {', '.join(lin.basis.dependent)}); "
                     f"outer loop {lins['outer'].n_states} with the integral states "
@@ -82,9 +82,9 @@ def main(argv=None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     modal.plot(lins, out / "modes_hover.png", tables)
-    (out / "modes_hover.json").write_text(json.dumps({lp: modal.to_json(t) for lp, t in tables.items()}, indent=1))
+    (out / "modes_hover.json").write_text(json.dumps({lp: linear.to_json(t) for lp, t in tables.items()}, indent=1))
     for lp, t in tables.items():
-        print(modal.table(t, title=lp), "\n")
+        print(linear.table(t, title=lp), "\n")
     if not args.quick:
         setup = m.prepare()
         step = linear.linearize_step(setup)
@@ -113,9 +113,9 @@ def main(argv=None) -> int:
         print(np.round(np.sort_complex(slow[slow.imag >= -1e-9]), 4))
         em = Mission.from_yaml(example("elastic_cables.yaml"), ["output.figures=false"])
         el = linear.linearize_all(em)
-        (out / "modes_elastic.json").write_text(json.dumps({lp: modal.to_json(modal.modes(v)) for lp, v in el.items()},
+        (out / "modes_elastic.json").write_text(json.dumps({lp: linear.to_json(linear.modes(v)) for lp, v in el.items()},
                                                            indent=1))
-        print(modal.table(modal.modes(el["outer"]), title="elastic cables, outer loop"))
+        print(linear.table(linear.modes(el["outer"]), title="elastic cables, outer loop"))
     if args.write_docs:
         DOC.write_text(update_doc(DOC.read_text(), new))
         print(f"rewrote the tables of {DOC}")

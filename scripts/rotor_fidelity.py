@@ -36,7 +36,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from twinlift import config  # noqa: E402
-from twinlift.linear import single as lz  # noqa: E402
+from twinlift import linear  # noqa: E402
 from twinlift.analysis import references  # noqa: E402
 from twinlift.aero import frames as fr  # noqa: E402
 from twinlift.aero import main_rotor, tail_rotor, uh60  # noqa: E402
@@ -213,7 +213,7 @@ def power_curve(ov, weights):
 # ---------------------------------------------------------------------- low-speed aperiodic mode
 def largest_real_root(ov, v):
     P = params(ov)
-    lin = lz.linearize(P, airspeed_kt=v, mode="bank")
+    lin = linear.linearize_helicopter(P, airspeed_kt=v, mode="bank")
     ev = np.linalg.eigvals(lin.A[:8, :8])  # heading is neutral
     real = [e.real for e in ev if abs(e.imag) < 1e-9]
     cplx = [e.real for e in ev if abs(e.imag) >= 1e-9]

@@ -29,7 +29,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from twinlift.linear import single as lz  # noqa: E402
+from twinlift import linear  # noqa: E402
+from twinlift.linear import single  # noqa: E402
 from twinlift.control import sas_gains  # noqa: E402
 from twinlift.control.sas import GAIN_NAMES  # noqa: E402
 from script_out import out_dir  # noqa: E402
@@ -46,8 +47,8 @@ UNITS = {"K_w": "in/(ft/s)", "K_q": "in/(rad/s)", "K_theta": "in/rad", "K_p": "i
 
 
 def cases():
-    free = lz.linearize(inputs="stick")
-    loaded = lz.linearize(force_ned=(0.0, 0.0, CABLE_LOAD_LB), point_body=(0.0, 0.0, H_FT), inputs="stick")
+    free = linear.linearize_helicopter(inputs="stick")
+    loaded = linear.linearize_helicopter(force_ned=(0.0, 0.0, CABLE_LOAD_LB), point_body=(0.0, 0.0, H_FT), inputs="stick")
     return {"free hover, 16,400 lb": free,
             f"hover with the {CABLE_LOAD_LB:,.0f} lb cable load at h = {H_FT} ft": loaded}
 
@@ -74,9 +75,9 @@ def gain_table(rule, stored):
 def primary_table(open_modes, closed_modes):
     lines = ["| axis | without SAS: mode (share) | Re | with SAS: mode (share) | Re |", "|---|---|---|---|---|"]
     for ax in ("roll", "pitch", "yaw", "heave"):
-        o, c = lz.primary_mode(open_modes, ax), lz.primary_mode(closed_modes, ax)
-        lines.append(f"| {ax} | {o.name} ({lz.axis_shares(o)[ax]:.2f}) | {o.eig.real:.3f} | "
-                     f"{c.name} ({lz.axis_shares(c)[ax]:.2f}) | {c.eig.real:.3f} |")
+        o, c = linear.primary_mode(open_modes, ax), linear.primary_mode(closed_modes, ax)
+        lines.append(f"| {ax} | {o.name} ({o.shares[ax]:.2f}) | {o.eig.real:.3f} | "
+                     f"{c.name} ({c.shares[ax]:.2f}) | {c.eig.real:.3f} |")
     return "\n".join(lines)
 
 
@@ -85,10 +86,10 @@ def sign_table(lin, gains):
             "p": ("rad/s", "rad/s^2"), "phi": ("rad", "rad/s^2"), "r": ("rad/s", "rad/s^2")}
     names = ("delta_c", "delta_e", "delta_a", "delta_p")
     lines = ["| disturbance | SAS stick (in) | SAS-caused acceleration | restoring |", "|---|---|---|---|"]
-    for s, (step, dd, resp, ok) in lz.sas_sign_check(lin, gains).items():
+    for s, (step, dd, resp, ok) in single.sas_sign_check(lin, gains).items():
         k = int(np.argmax(np.abs(dd)))
         lines.append(f"| {s} = +{step:g} {unit[s][0]} | {names[k]} = {dd[k]:+.4f} | "
-                     f"d{lz.SIGN_CHECK_RESPONSE[s]}/dt {resp:+.4f} {unit[s][1]} | {'yes' if ok else 'NO'} |")
+                     f"d{single.SIGN_CHECK_RESPONSE[s]}/dt {resp:+.4f} {unit[s][1]} | {'yes' if ok else 'NO'} |")
     return "\n".join(lines)
 
 
@@ -132,8 +133,8 @@ def speed_table(gains, speeds=SPEEDS_KT):
     for kt in speeds:
         row = [f"{kt:g}"]
         for kw in ({}, dict(force_ned=(0.0, 0.0, CABLE_LOAD_LB), point_body=(0.0, 0.0, H_FT))):
-            lin = lz.linearize(airspeed_kt=kt, **kw)
-            for A in (lin.A, lz.close_sas(lin, gains)):
+            lin = linear.linearize_helicopter(airspeed_kt=kt, **kw)
+            for A in (lin.A, single.close_sas(lin, gains)):
                 ev = np.linalg.eigvals(A)
                 row.append(f"{max(ev.real[np.abs(ev) > 1e-9]):+.3f}")
         lines.append("| " + " | ".join(row) + " |")
@@ -176,15 +177,15 @@ def main(argv=None):
     print(f"largest relative difference rule vs sas.yaml: {dev:.2%}\n")
     results = {}
     for title, lin in cs.items():
-        op, cl = lz.modes(lin.A), lz.modes(lz.close_sas(lin, gains))
+        op, cl = linear.modes(lin), linear.modes(single.close_sas(lin, gains), lin.state_names)
         results[title] = (op, cl)
         tr = lin.trim
         print(f"## {title}\n")
         print(f"trim: phi {tr.phi_deg:.2f} deg, theta {tr.theta_deg:.2f} deg, theta0 {tr.theta0_deg:.2f}, "
               f"A1s {tr.A1s_deg:.2f}, B1s {tr.B1s_deg:.2f}, theta0TR {tr.theta0TR_deg:.2f} deg; "
               f"|f(x0, u0)| = {np.max(np.abs(lin.f0)):.1e}\n")
-        print(lz.mode_table(op, "without SAS"), "\n")
-        print(lz.mode_table(cl, "with SAS"), "\n")
+        print(single.mode_table(op, "without SAS"), "\n")
+        print(single.mode_table(cl, "with SAS"), "\n")
         print(primary_table(op, cl), "\n")
         print("sign checks (nonlinear model, twinlift.control.sas.stick_perturbation):\n")
         print(sign_table(lin, gains), "\n")

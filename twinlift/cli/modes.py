@@ -7,7 +7,7 @@
 
 Linearizes the system (twinlift.linear: minimal coordinates for inelastic cables, all 48
 states for elastic ones) for the bare airframe, with the SAS and with the paper's outer
-loop closed, and prints each loop's modes (twinlift.linear.modal: eigenvalue, name, damping,
+loop closed, and prints each loop's modes (twinlift.linear.modes: eigenvalue, name, damping,
 frequency, period, time to half or double amplitude). ``--set`` takes the mission
 overrides of twinlift-sim. ``--mat PREFIX`` writes PREFIX_<loop>.mat (A, B, C, D, names,
 basis) for MATLAB; ``--figure FILE`` the eigenvalue map of the loops and the main mode

@@ -1,35 +1,51 @@
-"""Linear models about a trim: one UH-60A (twinlift.linear.single), the twin-lift system
-(twinlift.linear.twin: bare airframe, SAS, the paper's outer loop; the compiled step's
-discrete linearization) and the twin-lift system's modes (twinlift.linear.modal).
-
-The twin-lift names are importable from the package, as they were when it was one
-module::
+"""Linear models about a trim and their modes, in the manner of python-control.
 
     from twinlift import linear
-    lin = linear.linearize(mission, loop="outer")    # a linear.TwinLinearization
-    lin.ss()                                         # a python-control StateSpace
+    lin = linear.linearize(mission, loop="outer")    # the twin-lift system: a TwinLinearization
+    heli = linear.linearize_helicopter()             # one UH-60A (hover): a HelicopterLinearization
+    step = linear.linearize_step(mission.prepare())  # the compiled closed-loop step: a StepLinearization
+    lin.ss(), heli.ss(), step.ss()                   # python-control StateSpace (the step's discrete, dt)
+    ml = linear.modes(lin)                           # [linear.Mode], for either model
+    print(linear.table(ml)); linear.find(ml, "drift-apart")
 
-They load twinlift.linear.twin (and the compiled step's code) on first use.
+The modules: twinlift.linear.single (one helicopter), twinlift.linear.twin (the twin-lift
+system: bare airframe, SAS, the paper's outer loop; the compiled step's discrete
+linearization) and twinlift.linear.modal (the modes of either: one Mode class, one table of
+coordinate groups). The names below load their module on first use (the twin-lift system's
+loads the compiled step's code).
 """
 
-#: the names of twinlift.linear.twin that the package itself offers
+#: the names of twinlift.linear.twin that the package offers
 TWIN = ("LOOPS", "BASES", "INPUTS", "TENSION_NAMES", "OUTPUT_NAMES", "OUTPUT_UNITS", "STICK_INPUTS",
         "DEPENDENT_X1", "DEPENDENT_X2", "PICK_TOLERANCE", "Basis", "constraint_jacobian", "tangent_basis",
         "OperatingPoint", "operating_point", "mixing_matrix", "integral_outputs", "plant_function",
         "sas_function", "law_function", "plant_jacobians", "TwinLinearization", "linearize", "linearize_all",
         "NonlinearLoop", "linear_response", "StepLinearization", "linearize_step")
+#: the names of twinlift.linear.single (one UH-60A) that the package offers
+SINGLE = ("linearize_helicopter", "HelicopterLinearization")
+#: the names of twinlift.linear.modal that the package offers
+MODAL = ("Mode", "modes", "table", "find", "find_all", "primary_mode", "slowest_oscillation", "to_json",
+         "GROUPS", "COORDINATES", "COLUMNS", "SYSTEM_COLUMNS", "HELICOPTER_COLUMNS")
 
-__all__ = list(TWIN)
+_OWNER = {**{n: "twin" for n in TWIN}, **{n: "single" for n in SINGLE}, **{n: "modal" for n in MODAL}}
+
+__all__ = list(_OWNER)
 
 
 def __getattr__(name):
-    if name in TWIN:
-        from . import twin
-        value = getattr(twin, name)
-        globals()[name] = value  # found once: later uses are plain attributes
-        return value
-    raise AttributeError(f"module 'twinlift.linear' has no attribute {name!r}")
+    owner = _OWNER.get(name)
+    if owner is None:
+        raise AttributeError(f"module 'twinlift.linear' has no attribute {name!r}")
+    if owner == "twin":
+        from . import twin as module
+    elif owner == "single":
+        from . import single as module
+    else:
+        from . import modal as module
+    value = getattr(module, name)
+    globals()[name] = value  # found once: later uses are plain attributes
+    return value
 
 
 def __dir__():
-    return sorted(set(globals()) | set(TWIN))
+    return sorted(set(globals()) | set(_OWNER))

@@ -1,39 +1,58 @@
-"""Modes of the twin-lift linear model: eigenvalues, their figures and an automated name.
+"""Modes of a linear model about a trim, of one helicopter or of the twin-lift system: the
+eigenvalues, their figures, their shapes in named coordinates, and a name.
 
-    from twinlift import linear, modes
-    lin = twin.linearize(mission, "outer")
-    ml = modes.modes(lin)              # [Mode], slowest-decaying last
-    print(modes.table(ml))             # markdown
-    modes.find(ml, "load pendulum across")
+    from twinlift import linear
+    ml = linear.modes(linear.linearize(mission, "outer"))   # the twin-lift system
+    ml = linear.modes(linear.linearize_helicopter())          # one UH-60A (hover)
+    print(linear.table(ml))                                   # markdown
+    linear.find(ml, "load pendulum (across")                  # the one mode named so
+
+**One class for both models**, :class:`Mode`: the root, its figures (derived from the root,
+defined once as properties), the shape written in named coordinates with each
+coordinate's share, the groups' shares, the leading group and the name.
 
 **Figures.** For each real root or complex pair: ``omega_n = |lambda|`` (rad/s), damping
-ratio ``zeta = -Re/|lambda|``, damped period ``2 pi / Im`` (s), time to half amplitude
-``ln 2 / -Re`` (stable) or to double amplitude ``ln 2 / Re`` (unstable).
+ratio ``zeta = -Re/|lambda|``, damped period ``2 pi / Im`` (s), time constant ``tau =
+-1/Re`` (s; negative: the time to grow by e), time to half amplitude ``ln 2 / -Re``
+(stable) or to double amplitude ``ln 2 / Re`` (unstable).
 
-**Mode coordinates.** A mode is named from its shape on the configuration (the position
-part ``dx1`` of the eigenvector, through the tangent-space basis), written in 20 physical
-coordinates that span the 20 configuration degrees of freedom of the inelastic system
-(:data:`COORDINATES`; their map from dx1 is invertible on the tangent space, tested): the
-formation's translation along and across the spreader bar (helicopter mid-point, ft) and
-its heave (load height z4), the helicopters' separation along the bar (**drift-apart**),
-across it and in height (dx, dy, dz of Eq. 50 resolved on the bar), the load's and the
-bar's horizontal offsets from the helicopters' mid-point (the **load pendulum** along and
-across the bar; the bar's swing across), the helicopter attitudes and headings, the bar's
-yaw and spin and the load's tilt and yaw. Entries are scaled so that 1 ft ~ 1 deg (as
-twinlift.linear.single does for one helicopter). The bar axis is the trim's (psi3; -45 deg in
-the paper's hover). Elastic cables add the four cable stretches (ft, group "cable stretch"),
-the dynamic rotor its states (groups "rotor inflow" and "rotor flapping"; an inflow ratio of
-0.01 and 1 deg of tip-path-plane tilt count as 1 ft).
+**Coordinates.** A shape is compared entry by entry with each coordinate scaled to one
+unit of its kind (:data:`UNIT_FT`, :data:`UNIT_DEG`, :data:`UNIT_INFLOW`): 1 ft or 1 ft/s
+counts as 1 deg or 1 deg/s, as an inflow ratio of 0.01, as 1 deg of tip-path-plane tilt.
+One helicopter's coordinates are its linear model's states (twinlift.linear.single:
+u, v, w, p, q, r, phi, theta, psi, and the dynamic rotor's lambda0, lambda1s, lambda1c,
+a1, b1). The twin-lift system's are 20 physical coordinates that span the 20
+configuration degrees of freedom of the inelastic system (:data:`COORDINATES`, from the
+position part ``dx1`` of the eigenvector through the tangent-space basis; their map from
+dx1 is invertible on the tangent space, tested): the formation's translation along and
+across the spreader bar (helicopter mid-point, ft) and its heave (load height z4), the
+helicopters' separation along the bar (**drift-apart**), across it and in height (dx, dy,
+dz of Eq. 50 resolved on the bar), the load's and the bar's horizontal offsets from the
+helicopters' mid-point (the **load pendulum** along and across the bar; the bar's swing
+across), the helicopter attitudes and headings, the bar's yaw and spin and the load's tilt
+and yaw. The bar axis is the trim's (psi3; -45 deg in the paper's hover). Elastic cables
+add the four cable stretches (ft), the dynamic rotor its states
+(twinlift.signals.ROTOR_STATES).
 
-**Name.** The group (:data:`GROUPS`) with the largest share of the squared scaled shape
-names the mode; a second group with at least :data:`SECOND_SHARE` is added ("with ...");
-the helicopter groups say whether the two helicopters move in phase or opposed (or which
-one moves), the load pendulum and the translation whether they move along or across the
-bar (oblique when the smaller component is at least 60 % of the larger). The kind
-comes from the root: oscillation (complex pair), subsidence (stable real), divergence
-(unstable real; an unstable pair is an "unstable oscillation"), neutral (|lambda| below
-:data:`NEUTRAL`). Neutral roots are one row: their common invariant subspace is what is
-named, as a list of the groups it moves.
+**Groups.** One table, :data:`GROUPS`, names the groups of coordinates of both models; a
+model's groups are those with a member among its coordinates, in the table's order.
+
+**Names.** The group with the largest share of the squared scaled shape names the mode
+(:attr:`Mode.group`); the kind comes from the root. One helicopter (the names of
+docs/sas.md): a second group with at least :data:`SECOND_AXIS_SHARE` is added
+("roll-pitch subsidence"); a pair led by surge (sway) with at least
+:data:`HOVER_OSC_SHARE` of pitch (roll) is the longitudinal (lateral) hover oscillation; a
+pair with zeta of at least :data:`PAIR_SUBSIDENCE_ZETA` a "subsidence pair"; the heading
+psi integrates the rates and feeds nothing back, so it is left out of the shares unless
+nothing else moves (the heading root, "heading (neutral)"). The twin-lift system (the names
+of docs/modes.md): a second group with at least :data:`SECOND_SHARE` is added ("with
+..."); the helicopter groups say whether the two helicopters move in phase or opposed (or
+which one moves), the load pendulum and the translation whether they move along or across
+the bar (oblique when the smaller component is at least 60 % of the larger); the kind is
+oscillation (complex pair), subsidence (stable real), divergence (unstable real; an
+unstable pair is an "unstable oscillation"), neutral (|lambda| below :data:`NEUTRAL`).
+The system's neutral roots are one row: their common invariant subspace is what is named,
+as a list of the groups it moves.
 """
 
 from __future__ import annotations
@@ -44,15 +63,33 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import signals
+from ..errors import ConfigError
 
-#: |lambda| (1/s) below which a root is neutral
+#: |lambda| (1/s) below which a root of the twin-lift system is neutral
 NEUTRAL = 1e-4
-#: share from which a second group enters the name
+#: twin-lift system: share from which a second group enters the name
 SECOND_SHARE = 0.15
-#: share (of a group's largest entry) from which the other helicopter counts as moving too
+#: twin-lift system: share (of a group's largest entry) from which the other helicopter
+#: counts as moving too
 BOTH_SHARE = 0.3
+#: one helicopter: share from which a second group enters the name
+SECOND_AXIS_SHARE = 0.25
+#: one helicopter: attitude share from which a velocity-led oscillation is called a hover oscillation
+HOVER_OSC_SHARE = 0.10
+#: one helicopter: damping ratio from which a complex pair is called a subsidence pair
+PAIR_SUBSIDENCE_ZETA = 0.95
 
-#: the mode coordinates: name -> description (units ft, or rad shown per degree)
+#: one unit of each kind of coordinate when shapes are compared (engineering choice, the
+#: units of helicopter eigenvector plots: a helicopter 1 deg off level accelerates at 0.56
+#: ft/s^2, so 1 ft/s, 1 deg/s and 1 deg are comparable sizes; an inflow ratio of 0.01 is
+#: 7 ft/s at the UH-60A's tip speed, a fifth of the hover inflow): ft or ft/s
+UNIT_FT = 1.0
+#: ... rad or rad/s: one degree (the twin-lift coordinates are written in degrees instead)
+UNIT_DEG = math.radians(1.0)
+#: ... an inflow ratio
+UNIT_INFLOW = 1e-2
+
+#: the twin-lift system's mode coordinates: name -> description (units ft, or rad shown per degree)
 COORDINATES = {
     "trans_along": "helicopter mid-point along the bar (ft)",
     "trans_across": "helicopter mid-point across the bar (ft)",
@@ -70,27 +107,151 @@ COORDINATES = {
     "phi4": "load roll", "theta4": "load pitch", "psi4": "load yaw",
 }
 ANGLES = ("phi1", "phi2", "theta1", "theta2", "psi1", "psi2", "psi3", "theta3", "phi4", "theta4", "psi4")
+#: elastic cables: the four cable-length changes (ft)
+STRETCH = ("stretch1", "stretch2", "stretch3", "stretch4")
+#: the dynamic rotor's states, of one helicopter (twinlift.aero.uh60.ROTOR_DYNAMIC_STATES) and
+#: of the system's two (twinlift.signals.ROTOR_STATES)
+_INFLOW = ("lambda0", "lambda1s", "lambda1c")
+_FLAPPING = ("a1", "b1")
 
-#: naming groups: group -> coordinates
+#: the groups of coordinates that name a mode: group -> its coordinates, for both models (one
+#: helicopter's states; the twin-lift system's COORDINATES, STRETCH and rotor states). A model
+#: has the groups with a member among its coordinates, in this order (each model's groups
+#: keep the order in which they were ranked before the two tables were one: it breaks ties)
 GROUPS = {
+    # one helicopter: velocity, rate and attitude by axis
+    "surge": ("u",),
+    "sway": ("v",),
+    # the twin-lift system: the suspension and the formation
     "load pendulum": ("pend_along", "pend_across"),
     "drift-apart": ("sep_along",),
     "bar yaw": ("sep_across", "psi3"),
     "relative heave": ("sep_z",),
     "bar swing across": ("bar_across",),
     "translation": ("trans_along", "trans_across"),
-    "heave": ("heave",),
+    # vertical motion: one helicopter's w, the system's load height
+    "heave": ("w", "heave"),
+    # one helicopter's rotations (the heading only when nothing else moves)
+    "roll": ("p", "phi"),
+    "pitch": ("q", "theta"),
+    "yaw": ("r",),
+    "heading": ("psi",),
+    # the twin-lift system's bodies
     "helicopter roll": ("phi1", "phi2"),
     "helicopter pitch": ("theta1", "theta2"),
     "helicopter yaw": ("psi1", "psi2"),
     "bar spin": ("theta3",),
     "load tilt": ("phi4", "theta4"),
     "load yaw": ("psi4",),
+    "cable stretch": STRETCH,
+    # the dynamic rotor (both models)
+    "rotor inflow": _INFLOW + tuple(n for n in signals.ROTOR_STATES if n.startswith(_INFLOW)),
+    "rotor flapping": _FLAPPING + tuple(n for n in signals.ROTOR_STATES if n.startswith(_FLAPPING)),
 }
+#: the dynamic rotor's groups (the part of GROUPS the rotor states make)
+ROTOR_GROUPS = {g: GROUPS[g] for g in ("rotor inflow", "rotor flapping")}
 _PAIRS = {"helicopter roll": ("phi1", "phi2"), "helicopter pitch": ("theta1", "theta2"),
           "helicopter yaw": ("psi1", "psi2")}
 _AXES = {"load pendulum": ("pend_along", "pend_across"), "translation": ("trans_along", "trans_across")}
 
+
+def groups_of(keys) -> dict:
+    """The groups (GROUPS order) of a model whose coordinates are `keys`: group -> its
+    coordinates among them."""
+    have = set(keys)
+    return {g: tuple(k for k in ks if k in have) for g, ks in GROUPS.items() if have.intersection(ks)}
+
+
+def unit(name: str) -> float:
+    """One unit of a coordinate of one helicopter or a rotor state (module docstring): an
+    inflow ratio of 0.01, 1 ft/s of velocity (u, v, w), else 1 deg or 1 deg/s."""
+    if name.startswith(_INFLOW):
+        return UNIT_INFLOW
+    return UNIT_FT if name in ("u", "v", "w") else UNIT_DEG
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One real root, complex pair (the member with Im > 0) or the neutral roots of a linear
+    model (one helicopter or the twin-lift system).
+
+    eig (1/s); name; group: the group (GROUPS) with the largest share; shares {group: share
+    of the squared scaled shape} over the model's groups (sums to 1); participation
+    {coordinate: share} (sums to 1; one helicopter: its states, the heading left out unless
+    nothing else moves; the system: its mode coordinates); coordinates {coordinate: complex
+    scaled entry, the largest 1 and real}; multiplicity (a neutral row of the system: how
+    many roots); shape: the eigenvector on the model's states (None for a neutral row,
+    which stands for an invariant subspace). The figures are properties of eig."""
+
+    eig: complex
+    name: str
+    group: str
+    shares: dict
+    participation: dict
+    coordinates: dict = field(default_factory=dict)
+    multiplicity: int = 1
+    shape: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def omega_n(self) -> float:
+        """Natural frequency |eig| (rad/s)."""
+        return abs(self.eig)
+
+    @property
+    def zeta(self) -> float:
+        """Damping ratio -Re/|eig| (1 for a stable real root, -1 for an unstable one; nan at 0)."""
+        wn = abs(self.eig)
+        return -self.eig.real / wn if wn > 1e-12 else float("nan")
+
+    @property
+    def period(self) -> float | None:
+        """Damped period 2 pi / Im (s); None for a real root."""
+        return 2 * math.pi / self.eig.imag if self.eig.imag > 1e-12 else None
+
+    @property
+    def tau(self) -> float:
+        """Time constant -1/Re (s): negative for an unstable root (the time to grow by e); inf at Re = 0."""
+        return -1.0 / self.eig.real if abs(self.eig.real) > 1e-15 else float("inf")
+
+    @property
+    def t_half(self) -> float | None:
+        """Time to half amplitude ln 2 / -Re (s) of a stable root, else None."""
+        return math.log(2) / -self.eig.real if self.eig.real < 0 else None
+
+    @property
+    def t_double(self) -> float | None:
+        """Time to double amplitude ln 2 / Re (s) of an unstable root, else None."""
+        return math.log(2) / self.eig.real if self.eig.real > 0 else None
+
+    @property
+    def stable(self) -> bool:
+        return self.eig.real < 0
+
+    @property
+    def dominant(self) -> str:
+        """The coordinate with the largest share ("" when there is none)."""
+        return max(self.participation, key=self.participation.get) if self.participation else ""
+
+    @property
+    def subspace(self) -> bool:
+        """True for a row that stands for an invariant subspace (the system's neutral roots)."""
+        return self.shape is None
+
+    def top_groups(self, k: int = 2) -> list[tuple[str, float]]:
+        return sorted(self.shares.items(), key=lambda kv: -kv[1])[:k]
+
+    def as_dict(self) -> dict:
+        return {"eig_re": float(self.eig.real), "eig_im": float(self.eig.imag), "name": self.name,
+                "multiplicity": self.multiplicity, "omega_n_rad_s": _num(self.omega_n), "zeta": _num(self.zeta),
+                "period_s": _num(self.period), "t_half_s": _num(self.t_half), "t_double_s": _num(self.t_double),
+                "shares": {k: round(float(v), 4) for k, v in self.shares.items() if v >= 0.01}}
+
+
+def _num(v):
+    return None if v is None or not math.isfinite(v) else float(v)
+
+
+# ------------------------------------------------------------------------------ the twin-lift system
 
 def coordinate_matrix(x0) -> np.ndarray:
     """W (20 x 24): the mode coordinates (COORDINATES order) of a configuration change dx1,
@@ -124,53 +285,9 @@ def coordinate_matrix(x0) -> np.ndarray:
     return np.array([rows[k] for k in COORDINATES])
 
 
-@dataclass
-class Mode:
-    """One real root, complex pair (the member with Im > 0) or the neutral roots of a model.
-
-    eig (1/s); multiplicity (neutral row: how many roots); omega_n (rad/s), zeta, period (s,
-    damped; None for a real root), t_half / t_double (s; None when it does not apply);
-    shares {group: share of the scaled shape}; coordinates {coordinate: complex scaled
-    entry, largest 1}; name; shape (the eigenvector on the reduced states)."""
-
-    eig: complex
-    name: str
-    omega_n: float
-    zeta: float
-    period: float | None
-    t_half: float | None
-    t_double: float | None
-    shares: dict
-    coordinates: dict
-    multiplicity: int = 1
-    shape: np.ndarray | None = field(default=None, repr=False)
-
-    @property
-    def stable(self) -> bool:
-        return self.eig.real < 0
-
-    def top_groups(self, k: int = 2) -> list[tuple[str, float]]:
-        return sorted(self.shares.items(), key=lambda kv: -kv[1])[:k]
-
-    def as_dict(self) -> dict:
-        return {"eig_re": float(self.eig.real), "eig_im": float(self.eig.imag), "name": self.name,
-                "multiplicity": self.multiplicity, "omega_n_rad_s": _num(self.omega_n), "zeta": _num(self.zeta),
-                "period_s": _num(self.period), "t_half_s": _num(self.t_half), "t_double_s": _num(self.t_double),
-                "shares": {k: round(float(v), 4) for k, v in self.shares.items() if v >= 0.01}}
-
-
-def _num(v):
-    return None if v is None or not math.isfinite(v) else float(v)
-
-
-STRETCH = ("stretch1", "stretch2", "stretch3", "stretch4")
-#: the dynamic rotor's states as mode coordinates (signals.ROTOR_STATES), scaled as one
-#: helicopter's (twinlift.linear.single.DYNAMIC_MODE_SCALE): an inflow ratio of 0.01 and 1 deg of
-#: tip-path-plane tilt count as 1 ft
+#: the dynamic rotor's states as the system's mode coordinates, each per its unit
 ROTOR = signals.ROTOR_STATES
-ROTOR_SCALE = np.array([0.01 if n.startswith("lambda") else math.radians(1.0) for n in ROTOR])
-ROTOR_GROUPS = {"rotor inflow": tuple(n for n in ROTOR if n.startswith("lambda")),
-                "rotor flapping": tuple(n for n in ROTOR if n.startswith(("a1", "b1")))}
+ROTOR_SCALE = np.array([unit(n) for n in ROTOR])
 
 
 def _extra(n: int) -> tuple:
@@ -185,20 +302,18 @@ def _keys(n: int) -> list:
     return list(COORDINATES) + list(_extra(n))
 
 
-def _groups(n: int) -> dict:
-    extra = _extra(n)
-    return {**GROUPS, **({"cable stretch": STRETCH} if STRETCH[0] in extra else {}),
-            **(ROTOR_GROUPS if ROTOR[0] in extra else {})}
+def _group_shares(w, keys) -> dict:
+    """{group: share} of the weights w (one per coordinate of keys) over the groups of keys."""
+    tot = float(np.sum(w))
+    ix = {k: i for i, k in enumerate(keys)}
+    groups = groups_of(keys)
+    if tot <= 0:
+        return {g: 0.0 for g in groups}
+    return {g: float(sum(w[ix[k]] for k in ks) / tot) for g, ks in groups.items()}
 
 
 def _shares(c: np.ndarray) -> dict:
-    w = np.abs(c) ** 2
-    tot = float(w.sum())
-    keys = _keys(len(c))
-    groups = _groups(len(c))
-    if tot <= 0:
-        return {g: 0.0 for g in groups}
-    return {g: float(sum(w[keys.index(k)] for k in ks) / tot) for g, ks in groups.items()}
+    return _group_shares(np.abs(c) ** 2, _keys(len(c)))
 
 
 def _qualify(group: str, c: np.ndarray) -> str:
@@ -218,7 +333,8 @@ def _qualify(group: str, c: np.ndarray) -> str:
 
 
 def name_of(eig: complex, c: np.ndarray) -> str:
-    """The mode name from the root and its scaled coordinates c (COORDINATES order)."""
+    """The twin-lift system's mode name from the root and its scaled coordinates c
+    (COORDINATES order, then the stretches and rotor states the model has)."""
     sh = _shares(c)
     ranked = sorted(sh, key=sh.get, reverse=True)
     head = _qualify(ranked[0], c)
@@ -234,15 +350,6 @@ def name_of(eig: complex, c: np.ndarray) -> str:
     return name
 
 
-def _figures(e: complex):
-    wn = abs(e)
-    zeta = -e.real / wn if wn > 0 else float("nan")
-    period = 2 * math.pi / e.imag if e.imag > 1e-12 else None
-    t_half = math.log(2) / -e.real if e.real < 0 else None
-    t_double = math.log(2) / e.real if e.real > 0 else None
-    return wn, zeta, period, t_half, t_double
-
-
 def _stretch_rows(lin):
     """Elastic cables: the four cable-length changes (ft) as extra coordinates (group
     "cable stretch"), from the constraint Jacobian (twinlift.linear.constraint_jacobian)."""
@@ -252,10 +359,40 @@ def _stretch_rows(lin):
     return twin.constraint_jacobian(lin.x0, lin.op.p)[:4, :signals.NX1]
 
 
-def modes(lin, neutral: float = NEUTRAL) -> list:
-    """The modes of a twinlift.linear.TwinLinearization (or of (A, T, x0): state matrix,
-    basis of the configuration part, trim state), sorted by real part, most damped first;
-    the neutral roots form one row at the end."""
+def _is_system(model) -> bool:
+    return isinstance(model, tuple) or hasattr(model, "basis")
+
+
+def modes(model, state_names=None, scale=None, ignore=None, *, neutral: float = NEUTRAL) -> list[Mode]:
+    """The modes of a linear model, sorted by real part, most damped first.
+
+    model: the twin-lift system (a twinlift.linear.TwinLinearization, or the tuple (A, T,
+    x0): state matrix, basis of the configuration part, trim state; the system's neutral
+    roots, |lambda| < `neutral`, form one row at the end), or one helicopter (a
+    twinlift.linear.HelicopterLinearization, or its state matrix A, e.g. after
+    twinlift.linear.single.close_sas, with `state_names`). For one helicopter:
+    state_names (default the linearization's), scale (one unit of each state, default
+    unit() of each name) and ignore (states left out of the shares unless nothing else
+    moves, default the heading psi)."""
+    if getattr(model, "dt", 0):
+        raise ConfigError("modes: a discrete model (StepLinearization) has no mode analysis here; use its "
+                          "eigenvalues() or continuous(), or the continuous twinlift.linear.linearize")
+    if _is_system(model):
+        if state_names is not None or scale is not None or ignore is not None:
+            raise ConfigError("modes: state_names, scale and ignore are for one helicopter's model; the twin-lift "
+                             "system's coordinates are COORDINATES")
+        return _system_modes(model, neutral)
+    A = getattr(model, "A", model)
+    names = tuple(getattr(model, "state_names", ()) if state_names is None else state_names)
+    A = np.asarray(A, float)
+    if len(names) != A.shape[0]:
+        raise ConfigError(f"modes: state_names: expected {A.shape[0]} names for a {A.shape[0]} x {A.shape[1]} state matrix, "
+                         f"got {len(names)}")
+    scale = np.array([unit(n) for n in names]) if scale is None else np.asarray(scale, float)
+    return _helicopter_modes(A, names, scale, ("psi",) if ignore is None else tuple(ignore))
+
+
+def _system_modes(lin, neutral: float) -> list[Mode]:
     if isinstance(lin, tuple):
         A, T, x0 = lin
     else:
@@ -285,9 +422,11 @@ def modes(lin, neutral: float = NEUTRAL) -> list:
         c = c / scale
         # phase: the largest entry real and positive
         c = c * np.conj(c[np.argmax(np.abs(c))]) / max(abs(c[np.argmax(np.abs(c))]), 1e-300)
-        wn, zeta, period, th, td = _figures(e)
-        out.append(Mode(e, name_of(e, c), wn, zeta, period, th, td, _shares(c),
-                        dict(zip(_keys(len(c)), c)), 1, V[:, k]))
+        keys = _keys(len(c))
+        w = np.abs(c) ** 2
+        sh = _group_shares(w, keys)
+        out.append(Mode(e, name_of(e, c), max(sh, key=sh.get), sh, dict(zip(keys, (w / w.sum()).tolist())),
+                        dict(zip(keys, c)), 1, V[:, k]))
     out.sort(key=lambda m: (m.eig.real, m.eig.imag))
     if zero:
         out.append(_neutral_row(A, T, W, n, len(zero)))
@@ -308,7 +447,7 @@ def _neutral_row(A, T, W, n, count) -> Mode:
     Q = Q[:, keep]
     lev = np.sum(Q ** 2, axis=1)               # leverage of each coordinate (sums to the rank)
     keys = _keys(C.shape[0])
-    groups = {g: float(sum(lev[keys.index(k)] for k in ks)) for g, ks in _groups(C.shape[0]).items()}
+    groups = {g: float(sum(lev[keys.index(k)] for k in ks)) for g, ks in groups_of(keys).items()}
     # by leverage rounded to 0.1 (a fully moved group has ~1.0; ties are common and their
     # order otherwise follows the BLAS), then in the groups' own order
     order = list(groups)
@@ -316,9 +455,62 @@ def _neutral_row(A, T, W, n, count) -> Mode:
              if v >= 0.3]
     name = "neutral: " + ", ".join(moved) if moved else "neutral"
     tot = sum(groups.values()) or 1.0
-    return Mode(0j, name, 0.0, float("nan"), None, None, None, {g: v / tot for g, v in groups.items()},
+    shares = {g: v / tot for g, v in groups.items()}
+    ltot = float(lev.sum()) or 1.0
+    return Mode(0j, name, max(shares, key=shares.get), shares, dict(zip(keys, (lev / ltot).tolist())),
                 {}, count, None)
 
+
+# ------------------------------------------------------------------------------ one helicopter
+
+def _helicopter_name(shares: dict, eig: complex) -> tuple[str, str]:
+    """(group, name) of one helicopter's mode from its groups' shares and its root (module
+    docstring; the names of docs/sas.md)."""
+    osc = abs(eig.imag) > 1e-9
+    ranked = sorted(shares, key=shares.get, reverse=True)
+    group = ranked[0]
+    second = ranked[1] if len(ranked) > 1 else None
+    if group == "heading" or abs(eig) < 1e-9:
+        return group, f"{group} (neutral)"
+    if osc and group == "surge" and shares.get("pitch", 0.0) >= HOVER_OSC_SHARE:
+        return group, "longitudinal hover oscillation"
+    if osc and group == "sway" and shares.get("roll", 0.0) >= HOVER_OSC_SHARE:
+        return group, "lateral hover oscillation"
+    label = {"surge": "surge velocity", "sway": "sway velocity"}
+    head = label.get(group, group)
+    if second is not None and shares[second] >= SECOND_AXIS_SHARE:
+        head += "-" + label.get(second, second)
+    if not osc:
+        return group, f"{head} subsidence"
+    if -eig.real / abs(eig) >= PAIR_SUBSIDENCE_ZETA:
+        return group, f"{head} subsidence pair"
+    return group, f"{head} oscillation"
+
+
+def _helicopter_mode(e: complex, vec, names, scale, ignore) -> Mode:
+    a = np.abs(vec) / scale
+    keep = np.array([s not in ignore for s in names])
+    ak = np.where(keep, a, 0.0)
+    if np.sum(ak ** 2) <= 1e-20 * np.sum(a ** 2):
+        ak = a  # nothing but ignored states move: the neutral heading root
+    part = {s: float(v) for s, v in zip(names, ak ** 2 / np.sum(ak ** 2))}
+    shares = {g: sum(part[s] for s in ks) for g, ks in groups_of(names).items()}
+    group, name = _helicopter_name(shares, e)
+    c = np.asarray(vec) / scale
+    big = int(np.argmax(ak))
+    c = c * np.conj(c[big]) / max(abs(c[big]) ** 2, 1e-300)   # the dominant entry 1
+    return Mode(e, name, group, shares, part, dict(zip(names, c)), 1, np.asarray(vec))
+
+
+def _helicopter_modes(A, names, scale, ignore) -> list[Mode]:
+    lam, V = np.linalg.eig(A)
+    out = [_helicopter_mode(complex(lam[k]), V[:, k], names, scale, ignore)
+           for k in range(len(lam)) if lam[k].imag >= -1e-12]
+    out.sort(key=lambda m: (m.eig.real, m.eig.imag))
+    return out
+
+
+# ------------------------------------------------------------------------------ mode lists
 
 def find(mode_list, text: str) -> Mode:
     """The one mode whose name contains `text` (KeyError otherwise)."""
@@ -332,6 +524,11 @@ def find_all(mode_list, text: str) -> list:
     return [m for m in mode_list if text in m.name]
 
 
+def primary_mode(mode_list, group: str) -> Mode:
+    """The mode with the largest share of `group` (e.g. "roll", "heave", "load pendulum")."""
+    return max(mode_list, key=lambda m: m.shares.get(group, 0.0))
+
+
 def slowest_oscillation(mode_list, group: str, max_zeta: float = 1.0) -> Mode:
     """The oscillatory mode with the largest share of `group` among the lightly damped ones
     (zeta below max_zeta), for checks of a named motion."""
@@ -339,21 +536,47 @@ def slowest_oscillation(mode_list, group: str, max_zeta: float = 1.0) -> Mode:
     return max(osc, key=lambda m: m.shares.get(group, 0.0))
 
 
-def table(mode_list, title: str | None = None) -> str:
-    """Markdown table: eigenvalue, name, zeta, omega_n, period, time to half / double, shares."""
+def _fmt(v, p: int = 1) -> str:
+    return "-" if v is None or not math.isfinite(v) else f"{v:.{p}f}"
+
+
+def _eigenvalue(m: Mode, digits: int) -> str:
+    if m.subspace:
+        return f"0 (x{m.multiplicity})"
+    e = m.eig
+    return f"{e.real:.{digits}f}" + (f" ± {e.imag:.{digits}f}i" if e.imag > 1e-12 else "")
+
+
+#: the columns table() prints: key -> (header, the text of a Mode; the eigenvalue's digits)
+COLUMNS = {
+    "eigenvalue": ("eigenvalue (1/s)", _eigenvalue),
+    "mode": ("mode", lambda m, d: m.name),
+    "dominant": ("dominant state", lambda m, d: m.dominant),
+    "zeta": ("zeta", lambda m, d: _fmt(m.zeta, 3)),
+    "omega_n": ("omega_n (rad/s)", lambda m, d: _fmt(m.omega_n, 3)),
+    "period": ("period (s)", lambda m, d: _fmt(m.period)),
+    "tau": ("tau (s)", lambda m, d: "inf" if not math.isfinite(m.tau) else f"{m.tau:.2f}"),
+    "t_half": ("t_half (s)", lambda m, d: _fmt(m.t_half)),
+    "t_double": ("t_double (s)", lambda m, d: _fmt(m.t_double)),
+    "shares": ("main shares", lambda m, d: ", ".join(f"{g} {s:.2f}" for g, s in m.top_groups(2) if s >= 0.05)),
+}
+#: the twin-lift system's table (twinlift-modes, docs/modes.md)
+SYSTEM_COLUMNS = ("eigenvalue", "mode", "zeta", "omega_n", "period", "t_half", "t_double", "shares")
+#: one helicopter's table (docs/sas.md), eigenvalues to 3 digits
+HELICOPTER_COLUMNS = ("eigenvalue", "mode", "dominant", "zeta", "omega_n", "tau", "period")
+
+
+def table(mode_list, title: str | None = None, columns=SYSTEM_COLUMNS, digits: int = 4) -> str:
+    """Markdown table of a mode list: the columns (keys of COLUMNS; the system's by default,
+    HELICOPTER_COLUMNS for one helicopter's table), eigenvalues to `digits` decimals."""
+    bad = [c for c in columns if c not in COLUMNS]
+    if bad:
+        raise ConfigError(f"table: columns: expected keys of modes.COLUMNS ({', '.join(COLUMNS)}), got {bad}")
     lines = [f"**{title}**", ""] if title else []
-    lines.append("| eigenvalue (1/s) | mode | zeta | omega_n (rad/s) | period (s) | t_half (s) | t_double (s) | main shares |")
-    lines.append("|---|---|---|---|---|---|---|---|")
+    lines.append("| " + " | ".join(COLUMNS[c][0] for c in columns) + " |")
+    lines.append("|" + "---|" * len(columns))
     for m in mode_list:
-        e = m.eig
-        if m.multiplicity > 1 or abs(e) < NEUTRAL:
-            ev = f"0 (x{m.multiplicity})"
-        else:
-            ev = f"{e.real:.4f}" + (f" ± {e.imag:.4f}i" if e.imag > 0 else "")
-        f = lambda v, p=1: "-" if v is None or not math.isfinite(v) else f"{v:.{p}f}"  # noqa: E731
-        shares = ", ".join(f"{g} {s:.2f}" for g, s in m.top_groups(2) if s >= 0.05)
-        lines.append(f"| {ev} | {m.name} | {f(m.zeta, 3)} | {f(m.omega_n, 3)} | {f(m.period)} | "
-                     f"{f(m.t_half)} | {f(m.t_double)} | {shares} |")
+        lines.append("| " + " | ".join(COLUMNS[c][1](m, digits) for c in columns) + " |")
     return "\n".join(lines)
 
 

@@ -25,6 +25,10 @@ tensor element ``-Ixz``)::
     dpsi/dt = (q sin(phi) + r cos(phi)) / cos(theta)
 
 Jacobians are CasADi's (exact for the model). Everything is in rad, rad/s, ft/s, ft, lb, slug.
+
+The package offers it as ``twinlift.linear.linearize_helicopter`` (a
+:class:`HelicopterLinearization`); its modes are ``twinlift.linear.modes(lin)``
+(one :class:`~twinlift.linear.modal.Mode` class for this model and the twin-lift system).
 """
 
 from __future__ import annotations
@@ -43,6 +47,8 @@ from ..control import sas as sas_law
 from ..aero import uh60
 from ..control.sas import GAIN_NAMES
 from ..flight.trim_single import TrimResult, trim_wrench
+from . import modal
+from .modal import GROUPS, Mode  # noqa: F401  (the old names twinlift.linearize.GROUPS, .Mode)
 
 STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
 """State order of the linear model (ft/s, rad/s, rad)."""
@@ -58,19 +64,12 @@ BLADE_INPUT_NAMES = ("theta0", "A1s", "B1s", "theta0TR")
 STICK_INPUT_NAMES = ("delta_c", "delta_e", "delta_a", "delta_p")
 """Cockpit inputs (in), paper Eq. 45 / TM-85890 senses."""
 
-#: physical axis of each state, for mode naming
-STATE_AXIS = {"u": "surge", "v": "sway", "w": "heave", "p": "roll", "q": "pitch", "r": "yaw",
-              "phi": "roll", "theta": "pitch", "psi": "heading"}
+#: one unit of each state when mode shapes are compared (twinlift.linear.modal.unit: 1 ft/s of
+#: velocity ~ 1 deg/s of rate ~ 1 deg of attitude; with the dynamic rotor an inflow ratio of
+#: 0.01 and 1 deg of flapping)
+MODE_SCALE = np.array([modal.unit(n) for n in STATE_NAMES])
+DYNAMIC_MODE_SCALE = np.array([modal.unit(n) for n in DYNAMIC_STATE_NAMES])
 
-
-#: eigenvector entry taken as one unit when the dominant state of a mode is picked: 1 ft/s of
-#: velocity ~ 1 deg/s of rate ~ 1 deg of attitude (the units of helicopter eigenvector plots;
-#: a helicopter 1 deg off level accelerates at 0.56 ft/s^2, so these are comparable sizes)
-MODE_SCALE = np.array([1.0, 1.0, 1.0] + [math.radians(1.0)] * 6)
-#: the same with the dynamic rotor: an inflow ratio of 0.01 (7 ft/s at the UH-60A's tip speed, a
-#: fifth of the hover inflow) and 1 deg of flapping count as one unit (engineering choice, as
-#: MODE_SCALE: the body modes keep their names, the rotor's are named inflow or flapping)
-DYNAMIC_MODE_SCALE = np.concatenate([MODE_SCALE, [1e-2] * 3, [math.radians(1.0)] * 2])
 
 def rigid_body_rhs(x, F, M, mass, Ixx, Iyy, Izz, Ixz):
     """6-DOF flat-earth rigid-body derivative ``dx/dt`` (CasADi column of 9).
@@ -155,7 +154,7 @@ def rhs_function(P=None, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0)) 
 
 
 @dataclass
-class Linearization:
+class HelicopterLinearization:
     """``dx/dt = A dx + B du`` about the trim ``(x0, u0)``.
 
     ``A`` (9x9), ``B`` (9x4) numpy; ``inputs`` ``"blade"`` (``B`` per rad of blade angle) or
@@ -182,6 +181,10 @@ class Linearization:
     point_body: tuple = (0.0, 0.0, 0.0)
 
 
+#: the old name (twinlift.linearize.Linearization)
+Linearization = HelicopterLinearization
+
+
 def trim_state(trim: TrimResult) -> tuple[np.ndarray, np.ndarray]:
     """``(x0 (9), u0 (4, rad))`` of a trim from :func:`twinlift.flight.trim_single.trim_wrench`.
 
@@ -198,9 +201,9 @@ def trim_state(trim: TrimResult) -> tuple[np.ndarray, np.ndarray]:
     return x0, u0
 
 
-def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0),
-              inputs="blade", trim: TrimResult | None = None, mode="bank",
-              rotor_model="quasi_steady") -> Linearization:
+def linearize_helicopter(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0),
+                         inputs="blade", trim: TrimResult | None = None, mode="bank",
+                         rotor_model="quasi_steady") -> HelicopterLinearization:
     """Linearize one helicopter about its trim (hover by default).
 
     Parameters
@@ -226,7 +229,7 @@ def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.
         state (the steady inflow gradient with the moment forcing,
         :func:`twinlift.aero.uh60.dynamic_steady_params`), with the rotor states of
         :func:`twinlift.aero.uh60.rotor_dynamic_state`; the state is then
-        :data:`DYNAMIC_STATE_NAMES` (use ``modes(A, lin.state_names, DYNAMIC_MODE_SCALE)``).
+        :data:`DYNAMIC_STATE_NAMES` (``twinlift.linear.modes(lin)`` names its modes).
     """
     if inputs not in ("blade", "stick"):
         raise ValueError(f"inputs must be 'blade' or 'stick', got {inputs!r}")
@@ -249,9 +252,13 @@ def linearize(P=None, airspeed_kt=0.0, force_ned=(0.0, 0.0, 0.0), point_body=(0.
     L, _ = uh60.mixing(P)
     Bs = Bb @ L
     B, in_names = (Bb, BLADE_INPUT_NAMES) if inputs == "blade" else (Bs, STICK_INPUT_NAMES)
-    return Linearization(A=A, B=B, state_names=names, input_names=in_names, inputs=inputs,
-                         B_blade=Bb, B_stick=Bs, L=L, x0=x0, u0=u0, f0=f0, trim=trim, P=P,
-                         force_ned=force_ned, point_body=point_body)
+    return HelicopterLinearization(A=A, B=B, state_names=names, input_names=in_names, inputs=inputs,
+                                   B_blade=Bb, B_stick=Bs, L=L, x0=x0, u0=u0, f0=f0, trim=trim, P=P,
+                                   force_ned=force_ned, point_body=point_body)
+
+
+#: the old name (twinlift.linearize.linearize); twinlift.linear.linearize is the twin-lift system's
+linearize = linearize_helicopter
 
 
 # ------------------------------------------------------------------------------------ SAS loop
@@ -278,147 +285,38 @@ def sas_gain_matrix(gains) -> np.ndarray:
     return K
 
 
-def close_sas(lin: Linearization, gains) -> np.ndarray:
+def close_sas(lin: HelicopterLinearization, gains) -> np.ndarray:
     """``A_cl = A + B_stick K`` (9x9): the SAS loop closed on the linear model (no authority clip)."""
     return lin.A + lin.B_stick @ sas_gain_matrix(gains)
 
 
 # ------------------------------------------------------------------------------------ modes
+# The mode analysis is twinlift.linear.modal (one Mode class for this model and the twin-lift
+# system). The names below are this module's old ones (twinlift.linearize.modes, ...), kept for
+# the documents and scripts that used them.
 
-@dataclass
-class Mode:
-    """One eigenvalue (or complex pair) of a linear model.
-
-    ``eig`` (1/s, the member with Im >= 0 of a pair); ``dominant`` the state with the largest
-    scaled eigenvector entry (``|v_i| / scale_i``, :data:`MODE_SCALE`, heading ``psi`` ignored
-    unless nothing else moves); ``participation`` dict state -> share of the squared scaled
-    eigenvector (sums to 1); ``zeta`` damping ratio ``-Re/|eig|`` (1 for a stable real root, -1
-    for an unstable one, nan for a zero root); ``omega_n`` = ``|eig|`` (rad/s); ``tau`` time
-    constant ``-1/Re`` (s; negative: time to grow by e; inf for Re = 0); ``period`` ``2 pi / Im``
-    (s) or None; ``name`` the mode name (:func:`modes`).
-    """
-
-    eig: complex
-    dominant: str
-    participation: dict
-    zeta: float
-    omega_n: float
-    tau: float
-    period: float | None
-    name: str = ""
-
-    @property
-    def axis(self) -> str:
-        """Physical axis of the dominant state (surge, sway, heave, roll, pitch, yaw)."""
-        return STATE_AXIS[self.dominant]
-
-
-GROUPS = {"surge": ("u",), "sway": ("v",), "heave": ("w",), "roll": ("p", "phi"), "pitch": ("q", "theta"),
-          "yaw": ("r",), "heading": ("psi",), "inflow": ("lambda0", "lambda1s", "lambda1c"), "flapping": ("a1", "b1")}
-"""State groups by physical axis, used to name modes (heading ``psi`` only when nothing else moves)."""
-SECOND_AXIS_SHARE = 0.25
-"""Share from which a second axis enters a mode's name."""
-HOVER_OSC_SHARE = 0.10
-"""Attitude share from which a velocity-led oscillation is called a hover oscillation."""
-PAIR_SUBSIDENCE_ZETA = 0.95
-"""Damping ratio from which a complex pair is called a subsidence pair."""
-
-
-def _scaled_shares(vec, state_names, scale, ignore):
-    a = np.abs(vec) / np.asarray(scale)
-    keep = np.array([s not in ignore for s in state_names])
-    ak = np.where(keep, a, 0.0)
-    if np.sum(ak ** 2) <= 1e-20 * np.sum(a ** 2):
-        ak = a  # nothing but ignored states move: the neutral heading root
-    share = ak ** 2 / np.sum(ak ** 2)
-    return state_names[int(np.argmax(ak))], {s: float(v) for s, v in zip(state_names, share)}
-
-
-def _name(part, eig):
-    """Mode name from the axis groups with the largest shares and how the root oscillates.
-
-    The axis with the largest share names the mode; a second axis with at least
-    :data:`SECOND_AXIS_SHARE` is added (``"roll-pitch subsidence"``), since the hover modes of
-    this helicopter are strongly coupled. A complex pair led by surge (sway) with at least
-    :data:`HOVER_OSC_SHARE` of pitch (roll) is the longitudinal (lateral) hover oscillation, the
-    classic coupling of velocity and attitude; a pair with damping ratio of at least
-    :data:`PAIR_SUBSIDENCE_ZETA` is called a subsidence pair (it decays without overshoot to speak of)."""
-    osc = abs(eig.imag) > 1e-9
-    by_axis = {ax: sum(part.get(s, 0.0) for s in states) for ax, states in GROUPS.items()}
-    ranked = sorted(by_axis, key=by_axis.get, reverse=True)
-    axis, second = ranked[0], ranked[1]
-    if axis == "heading" or abs(eig) < 1e-9:
-        return f"{axis} (neutral)"
-    if osc and axis == "surge" and by_axis["pitch"] >= HOVER_OSC_SHARE:
-        return "longitudinal hover oscillation"
-    if osc and axis == "sway" and by_axis["roll"] >= HOVER_OSC_SHARE:
-        return "lateral hover oscillation"
-    label = {"surge": "surge velocity", "sway": "sway velocity"}
-    head = label.get(axis, axis)
-    if by_axis[second] >= SECOND_AXIS_SHARE:
-        head += "-" + label.get(second, second)
-    if not osc:
-        return f"{head} subsidence"
-    if -eig.real / abs(eig) >= PAIR_SUBSIDENCE_ZETA:
-        return f"{head} subsidence pair"
-    return f"{head} oscillation"
-
-
-def _mode(e, vec, state_names, scale, ignore):
-    dom, part = _scaled_shares(vec, state_names, scale, ignore)
-    wn = abs(e)
-    zeta = -e.real / wn if wn > 1e-12 else float("nan")
-    tau = -1.0 / e.real if abs(e.real) > 1e-15 else float("inf")
-    period = 2 * math.pi / e.imag if e.imag > 1e-12 else None
-    return Mode(e, dom, part, zeta, wn, tau, period, _name(part, e))
-
-
-def modes(A, state_names=STATE_NAMES, scale=MODE_SCALE, ignore=("psi",)) -> list[Mode]:
-    """Eigenvalues of ``A`` named by the dominant states of each eigenvector.
-
-    One entry per real root or complex pair, sorted by real part (most negative first). The name
-    comes from the axis group (:data:`GROUPS`) with the largest share of the scaled eigenvector.
-    The heading ``psi`` integrates the rates and feeds nothing back, so its eigenvector entry
-    (``~ r / eig``) is left out (``ignore``) except for the heading root itself.
-    """
-    lam, V = np.linalg.eig(np.asarray(A, float))
-    out = [_mode(complex(lam[k]), V[:, k], state_names, scale, ignore)
-           for k in range(len(lam)) if lam[k].imag >= -1e-12]
-    out.sort(key=lambda m: (m.eig.real, m.eig.imag))
-    return out
-
-
-def axis_shares(mode: Mode) -> dict:
-    """Share of each axis group (:data:`GROUPS`) in a mode's scaled eigenvector (sums to 1)."""
-    return {ax: sum(mode.participation.get(s, 0.0) for s in states) for ax, states in GROUPS.items()}
-
-
-def primary_mode(mode_list, axis) -> Mode:
-    """The mode of ``mode_list`` with the largest share of ``axis`` (e.g. ``"roll"``, ``"heave"``)."""
-    return max(mode_list, key=lambda m: axis_shares(m)[axis])
-
-
-def find_mode(mode_list, name) -> Mode:
-    """The mode of ``mode_list`` whose name contains ``name`` (exactly one, else ``KeyError``)."""
-    hits = [m for m in mode_list if name in m.name]
-    if len(hits) != 1:
-        raise KeyError(f"{len(hits)} modes named like {name!r}: {[m.name for m in mode_list]}")
-    return hits[0]
+def modes(A, state_names=None, scale=None, ignore=None) -> list[Mode]:
+    """twinlift.linear.modes (the function) of one helicopter: ``A`` a :class:`HelicopterLinearization` or its
+    state matrix (e.g. :func:`close_sas`), whose state names are by default
+    :data:`STATE_NAMES` (9 states) or :data:`DYNAMIC_STATE_NAMES` (14)."""
+    if state_names is None and not hasattr(A, "state_names"):
+        state_names = {len(STATE_NAMES): STATE_NAMES, len(DYNAMIC_STATE_NAMES): DYNAMIC_STATE_NAMES}.get(np.shape(A)[0])
+    return modal.modes(A, state_names, scale, ignore)
 
 
 def mode_table(mode_list, title=None) -> str:
-    """Markdown table: eigenvalue, mode name, dominant state, zeta, omega_n, time constant, period."""
-    lines = [f"**{title}**", ""] if title else []
-    lines.append("| eigenvalue (1/s) | mode | dominant state | zeta | omega_n (rad/s) | tau (s) | period (s) |")
-    lines.append("|---|---|---|---|---|---|---|")
-    for m in mode_list:
-        e = m.eig
-        ev = f"{e.real:.3f}" + (f" ± {e.imag:.3f}i" if e.imag > 1e-12 else "")
-        tau = "inf" if not math.isfinite(m.tau) else f"{m.tau:.2f}"
-        zeta = "-" if not math.isfinite(m.zeta) else f"{m.zeta:.3f}"
-        per = f"{m.period:.1f}" if m.period else "-"
-        lines.append(f"| {ev} | {m.name} | {m.dominant} | {zeta} | {m.omega_n:.3f} | {tau} | {per} |")
-    return "\n".join(lines)
+    """twinlift.linear.table with one helicopter's columns (eigenvalue, mode, dominant state,
+    zeta, omega_n, tau, period; eigenvalues to 3 digits), as docs/sas.md quotes them."""
+    return modal.table(mode_list, title, modal.HELICOPTER_COLUMNS, 3)
+
+
+def axis_shares(mode: Mode) -> dict:
+    """The share of each of the model's groups in a mode (``mode.shares``)."""
+    return dict(mode.shares)
+
+
+primary_mode = modal.primary_mode
+find_mode = modal.find
 
 
 # ------------------------------------------------------------------------------------ sign check
@@ -430,7 +328,7 @@ SIGN_CHECK_STEP = {"w": 1.0, "q": 0.02, "theta": 0.02, "p": 0.02, "phi": 0.02, "
 SIGN_CHECK_RESPONSE = {"w": "w", "q": "q", "theta": "q", "p": "p", "phi": "p", "r": "r"}
 
 
-def sas_sign_check(lin: Linearization, gains, P=None) -> dict:
+def sas_sign_check(lin: HelicopterLinearization, gains, P=None) -> dict:
     """Does each SAS term oppose its disturbance? Nonlinear check through :mod:`twinlift.control.sas`.
 
     For each SAS input ``s`` in ``w, q, theta, p, phi, r``: perturb the trim state by
