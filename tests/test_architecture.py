@@ -225,6 +225,15 @@ def test_import_twinlift_stays_light():
     assert heavy == "[]"
 
 
+def test_one_mode_class_in_twinlift():
+    """Issue 26: one helicopter's modes and the twin-lift system's are one class (ast: one
+    `class Mode` in twinlift/, in linear/modal.py)."""
+    where = [f.relative_to(ROOT).as_posix() for f in sorted(PACKAGE.rglob("*.py"))
+             for node in ast.walk(ast.parse(f.read_text(), str(f)))
+             if isinstance(node, ast.ClassDef) and node.name == "Mode"]
+    assert where == ["twinlift/linear/modal.py"], where
+
+
 # ---------------------------------------------------------------- what an install holds and runs
 
 def _pyproject() -> dict:

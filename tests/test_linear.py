@@ -573,3 +573,162 @@ def test_frozen_rotor_design_step_map_has_spectral_radius_1_49(mission):
     assert rho == pytest.approx(1.49, abs=0.005)
     default = linear.linearize_step(mission.prepare())
     assert np.abs(default.eigenvalues()).max() < 1.0 + 1e-6
+
+
+# ------------------------------------------------- the one linear package (issue 26)
+
+def _match(a, b) -> np.ndarray:
+    """|a_i - b_j| of the one-to-one pairing of a with b that makes the sum smallest."""
+    from scipy.optimize import linear_sum_assignment
+    cost = np.abs(np.asarray(a)[:, None] - np.asarray(b)[None, :])
+    i, j = linear_sum_assignment(cost)
+    return cost[i, j]
+
+
+def test_the_systems_modes_are_the_packages_mode_with_its_figures(lins):
+    """linear.modes of the twin-lift system gives the Mode class one helicopter's modes are
+    (tests/test_sas.py), reached under every name (linear.Mode, twinlift.modes.Mode,
+    twinlift.linearize.Mode). The figures satisfy their definitions: |exp(eig t)| halves over
+    t_half, doubles over t_double, falls by e over tau; the phase turns by 2 pi over a period.
+    Shares over the model's groups (linear.GROUPS order; no rotor or cable groups for the
+    quasi-steady plant on inelastic cables) and over its coordinates sum to 1."""
+    import twinlift.linearize as old_single
+    import twinlift.modes as old_modes
+    from twinlift import linear
+    from twinlift.linear import modal
+    assert linear.Mode is modal.Mode is old_modes.Mode is old_single.Mode
+    assert linear.modes is modal.modes is old_modes.modes
+    order = list(linear.GROUPS)
+    system_groups = [g for g in order if set(linear.GROUPS[g]) & set(modal.COORDINATES)]
+    assert "rotor inflow" not in system_groups and "cable stretch" not in system_groups
+    for loop, lin in lins.items():
+        ml = linear.modes(lin)
+        assert {type(m) for m in ml} == {linear.Mode}
+        for m in ml:
+            assert list(m.shares) == system_groups, (loop, m.name)
+            assert sum(m.shares.values()) == pytest.approx(1.0) and sum(m.participation.values()) == pytest.approx(1.0)
+            assert m.group == max(m.shares, key=m.shares.get)
+            assert set(m.participation) <= set(modal.COORDINATES)
+            e = m.eig
+            if m.t_half is not None:
+                assert abs(np.exp(e * m.t_half)) == pytest.approx(0.5)
+            if m.t_double is not None:
+                assert abs(np.exp(e * m.t_double)) == pytest.approx(2.0)
+            if m.period is not None:
+                assert e.imag * m.period == pytest.approx(2 * math.pi)
+            if m.multiplicity == 1:
+                assert abs(np.exp(e * m.tau)) == pytest.approx(math.exp(-1.0))
+                assert m.zeta * m.omega_n == pytest.approx(-e.real)
+                assert abs(m.coordinates[m.dominant]) == pytest.approx(1.0)
+    drift = linear.find(linear.modes(lins["bare"]), "drift-apart divergence")
+    assert drift.group == "drift-apart" and drift.t_half is None and drift.t_double > 0
+    neutral = linear.find(linear.modes(lins["outer"]), "neutral")
+    assert neutral.subspace and neutral.multiplicity == 6 and neutral.shape is None
+
+
+def test_the_dynamic_rotors_system_modes_share_the_helicopters_rotor_groups(dynamic):
+    """The twin-lift system with the dynamic rotor: its rotor modes (all faster than 8 rad/s)
+    fall in the groups one helicopter's do (tests/test_sas.py: "rotor inflow", "rotor
+    flapping"), the members of the one table's rows that name the system's rotor states."""
+    from twinlift import linear, signals
+    ml = linear.modes(dynamic[2]["bare"])
+    rotor = [m for m in ml if m.group in ("rotor inflow", "rotor flapping")]
+    assert rotor and all(m.omega_n > 8.0 for m in rotor)
+    assert set(linear.GROUPS["rotor inflow"]) & set(signals.ROTOR_STATES) == \
+        {n for n in signals.ROTOR_STATES if n.startswith("lambda")}
+    assert list(ml[0].shares)[-2:] == ["rotor inflow", "rotor flapping"]
+
+
+def test_the_packages_surface_and_the_old_names():
+    """twinlift.linear offers the twin-lift and the one-helicopter linearizations, Mode,
+    modes, table (python-control's manner: functions and classes at the package); the old
+    names of the flat layout (twinlift.linearize.*, twinlift.modes.*) still give them."""
+    import twinlift.linearize as old
+    import twinlift.modes as old_modes
+    from twinlift import linear
+    from twinlift.linear import modal, single, twin
+    for name in linear.__all__:
+        assert getattr(linear, name) is not None, name
+    assert linear.linearize is twin.linearize and linear.linearize_helicopter is single.linearize_helicopter
+    assert old.linearize is linear.linearize_helicopter and old.Linearization is linear.HelicopterLinearization
+    assert old.find_mode is linear.find and old.primary_mode is linear.primary_mode
+    assert old_modes.table is linear.table and old_modes.find is linear.find
+    lin = linear.linearize_helicopter()
+    ml = linear.modes(lin)
+    assert old.mode_table(ml) == linear.table(ml, columns=linear.HELICOPTER_COLUMNS, digits=3)
+    assert old.axis_shares(ml[0]) == ml[0].shares
+    assert [m.name for m in old.modes(lin.A)] == [m.name for m in ml]
+    assert modal.table(ml).splitlines()[0].split(" | ")[-1] == "main shares |"
+
+
+def test_modes_and_table_refuse_what_they_cannot_name(lins):
+    from twinlift import ConfigError, linear
+    with pytest.raises(ConfigError, match="state_names"):
+        linear.modes(np.eye(9), ("u", "v", "w"))
+    with pytest.raises(ConfigError, match="one helicopter"):
+        linear.modes(lins["bare"], state_names=lins["bare"].state_names)
+    step = linear.StepLinearization(np.eye(2), np.zeros((2, 8)), np.zeros((18, 2)), np.zeros((18, 8)),
+                                    ("a", "b"), DT, lins["bare"].basis, lins["bare"].x0)
+    with pytest.raises(ConfigError, match="discrete"):
+        linear.modes(step)
+    with pytest.raises(ConfigError, match="columns"):
+        linear.table(linear.modes(lins["bare"]), columns=("eigenvalue", "tau_s"))
+
+
+def test_the_continuous_state_spaces_are_the_arrays(lins):
+    """TwinLinearization.ss() carries its arrays unchanged (python-control may not
+    rescale or reorder them), continuous-time."""
+    for lin in lins.values():
+        sys_ = lin.ss()
+        assert sys_.isctime(strict=True)
+        for got, want in ((sys_.A, lin.A), (sys_.B, lin.B), (sys_.C, lin.C), (sys_.D, lin.D)):
+            np.testing.assert_array_equal(got, want)
+
+
+def test_the_step_linearizations_state_space_is_discrete_with_its_dt(lins):
+    """StepLinearization.ss() on the exact zero-order-hold discretization of the SAS model
+    (Phi = expm(A dt)): a discrete python-control StateSpace with the arrays unchanged, dt,
+    and the continuous model's signal names; its poles are exp(lambda dt) of the continuous
+    roots (the spectral mapping of expm: an independent route to them) to 1e-9."""
+    import control
+    from scipy.linalg import expm
+    from twinlift import linear
+    lin = lins["sas"]
+    n, m = lin.B.shape
+    M = np.zeros((n + m, n + m))
+    M[:n, :n], M[:n, n:] = lin.A * DT, lin.B * DT
+    E = expm(M)
+    step = linear.StepLinearization(E[:n, :n], E[:n, n:], lin.C, lin.D, lin.state_names, DT, lin.basis, lin.x0)
+    sysd = step.ss()
+    assert sysd.isdtime(strict=True) and sysd.dt == DT
+    for got, want in ((sysd.A, step.Phi), (sysd.B, step.Gamma), (sysd.C, step.C), (sysd.D, step.D)):
+        np.testing.assert_array_equal(got, want)
+    assert step.A is step.Phi and step.B is step.Gamma and step.n_states == n
+    assert list(sysd.state_labels) == list(lin.state_names)
+    assert list(sysd.input_labels) == list(lin.input_names) and list(sysd.output_labels) == list(lin.output_names)
+    assert _match(control.poles(sysd), np.exp(lin.eigenvalues() * DT)).max() < 1e-9
+
+
+@pytest.mark.slow
+def test_the_compiled_steps_state_space_has_the_continuous_models_slow_poles(setup, step_lin, lins):
+    """linearize_step(...).ss() of the paper's hover: discrete with the mission's time step,
+    the arrays unchanged, the continuous outer loop's input and output names. Its poles
+    against exp(lambda dt) of the continuous outer loop (a second formulation: continuous
+    closed loop, no lag): the 28 roots below 2 rad/s (the formation, the suspension, the
+    neutral ones) pair one to one with 28 of the step's within 5e-3 1/s (measured 1.8e-3
+    1/s; the one-step rotor lag and the held control move the 2.8 rad/s pitch modes by about
+    0.09 1/s, docs/modes.md section 3, so the band stops below them)."""
+    import control
+    lin = lins["outer"]
+    sysd = step_lin.ss()
+    assert sysd.isdtime(strict=True) and sysd.dt == setup.dt == DT
+    for got, want in ((sysd.A, step_lin.Phi), (sysd.B, step_lin.Gamma), (sysd.C, step_lin.C), (sysd.D, step_lin.D)):
+        np.testing.assert_array_equal(got, want)
+    assert list(sysd.input_labels) == list(lin.input_names) and list(sysd.output_labels) == list(lin.output_names)
+    assert list(sysd.state_labels[:lin.basis.n]) == list(lin.state_names[:lin.basis.n])
+    z = control.poles(sysd)
+    lam = lin.eigenvalues()
+    slow = lam[np.abs(lam) < 2.0]
+    z_slow = z[np.abs(np.log(z.astype(complex)) / DT) < 2.0]
+    assert len(slow) == len(z_slow) == 28
+    assert _match(z_slow, np.exp(slow * DT)).max() < 5e-3 * DT

@@ -394,3 +394,78 @@ def test_dynamic_rotor_keeps_the_slow_modes_at_40_kt():
     fast_d = [e for e in ed if 1.2 < abs(e) < 15.0]
     assert len(fast_q) == 2 and all(abs(e.imag) < 1e-9 for e in fast_q)
     assert len(fast_d) == 4 and all(abs(e.imag) > 1.0 for e in fast_d)
+
+
+# ------------------------------------------------- the one linear package (issue 26): ss, Mode
+
+@pytest.mark.parametrize("inputs", ["blade", "stick"])
+def test_the_helicopter_linearization_is_a_python_control_state_space(inputs):
+    """HelicopterLinearization.ss(): a continuous python-control StateSpace of the same
+    arrays (outputs the states: C = I, D = 0), signals named; its poles are the roots of
+    det(sI - A) = 0, found by numpy's characteristic polynomial, a second route to them."""
+    import control
+    from twinlift import linear
+    lin = linear.linearize_helicopter(P, inputs=inputs)
+    sys_ = lin.ss()
+    assert sys_.isctime(strict=True)
+    for got, want in ((sys_.A, lin.A), (sys_.B, lin.B), (sys_.C, np.eye(9)), (sys_.D, np.zeros((9, 4)))):
+        np.testing.assert_array_equal(got, want)
+    assert list(sys_.state_labels) == list(lz.STATE_NAMES) == list(sys_.output_labels)
+    assert list(sys_.input_labels) == list(lz.BLADE_INPUT_NAMES if inputs == "blade" else lz.STICK_INPUT_NAMES)
+    poles = np.sort_complex(control.poles(sys_))
+    charpoly = np.sort_complex(np.roots(np.poly(lin.A)))
+    np.testing.assert_allclose(poles, charpoly, atol=1e-6)
+    dyn = linear.linearize_helicopter(P, rotor_model="dynamic").ss()
+    assert list(dyn.state_labels) == list(lz.DYNAMIC_STATE_NAMES) and dyn.nstates == 14
+
+
+def test_one_helicopters_modes_are_the_packages_mode_with_its_figures(free):
+    """linear.modes of one helicopter gives linear.Mode (the one class; the old name
+    twinlift.linearize.modes the same list), whose figures satisfy their definitions: the
+    amplitude |exp(eig t)| halves over t_half, doubles over t_double, falls by e over tau;
+    the phase turns by 2 pi over a period; zeta omega_n = -Re. Shares over the model's groups
+    (linear.GROUPS, in its order) and over its states sum to 1; the group is the largest."""
+    import twinlift.linearize as old
+    from twinlift import linear
+    ml = linear.modes(free)
+    assert [(m.eig, m.name) for m in ml] == [(m.eig, m.name) for m in old.modes(free.A)]
+    assert {type(m) for m in ml} == {linear.Mode} and old.Mode is linear.Mode
+    order = list(linear.GROUPS)
+    for m in ml:
+        assert list(m.shares) == [g for g in order if g in m.shares]
+        assert set(m.shares) == {"surge", "sway", "heave", "roll", "pitch", "yaw", "heading"}
+        assert sum(m.shares.values()) == pytest.approx(1.0) and sum(m.participation.values()) == pytest.approx(1.0)
+        assert m.group == max(m.shares, key=m.shares.get)
+        assert m.dominant in linear.GROUPS[m.group] or m.shares[m.group] < 0.5
+        assert m.coordinates[m.dominant] == pytest.approx(1.0)
+        e = m.eig
+        if m.t_half is not None:
+            assert abs(np.exp(e * m.t_half)) == pytest.approx(0.5)
+        if m.t_double is not None:
+            assert abs(np.exp(e * m.t_double)) == pytest.approx(2.0)
+        if math.isfinite(m.tau):
+            assert abs(np.exp(e * m.tau)) == pytest.approx(math.exp(-1.0))
+        if m.period is not None:
+            assert e.imag * m.period == pytest.approx(2 * math.pi)
+        if m.omega_n > 1e-9:
+            assert m.zeta * m.omega_n == pytest.approx(-e.real) and m.omega_n ** 2 == pytest.approx(abs(e) ** 2)
+    unstable = linear.find(ml, "longitudinal hover oscillation")   # docs/sas.md 6.1: +0.057 +- 0.287i
+    assert unstable.t_half is None and unstable.t_double == pytest.approx(math.log(2) / 0.057, rel=0.01)
+    assert unstable.group == "surge" and unstable.dominant == "u"
+
+
+def test_the_dynamic_rotors_modes_are_named_by_the_one_groups_table(dynamic_hover):
+    """One helicopter with the dynamic rotor: its rotor modes belong to the groups the
+    twin-lift system's rotor modes belong to ("rotor inflow", "rotor flapping" of
+    linear.GROUPS); the uniform-inflow root is docs/uh60.md 11.7's -17.19 /s."""
+    from twinlift import linear
+    ml = linear.modes(dynamic_hover)
+    fastest = ml[0]
+    assert fastest.eig.real == pytest.approx(-17.19, abs=0.01)
+    assert fastest.group == "rotor inflow" and fastest.name == "rotor inflow subsidence"
+    assert fastest.dominant == "lambda0"
+    # the tip-path plane leads the next root (-12.95 +- 0.59j, "flapping-roll" in docs/uh60.md);
+    # the third fast root (-10.63 +- 2.72j) is led by the roll rate the flapping lags behind
+    assert ml[1].group == "rotor flapping" and ml[1].name.startswith("rotor flapping-roll")
+    assert all(m.omega_n > 8.0 for m in ml if m.group.startswith("rotor"))
+    assert set(linear.GROUPS["rotor inflow"]) >= set(uh60.ROTOR_DYNAMIC_STATES[:3])

@@ -27,7 +27,7 @@ tensor element ``-Ixz``)::
 Jacobians are CasADi's (exact for the model). Everything is in rad, rad/s, ft/s, ft, lb, slug.
 
 The package offers it as ``twinlift.linear.linearize_helicopter`` (a
-:class:`HelicopterLinearization`); its modes are ``twinlift.linear.modes(lin)``
+:class:`HelicopterLinearization`, with ``ss()``); its modes are ``twinlift.linear.modes(lin)``
 (one :class:`~twinlift.linear.modal.Mode` class for this model and the twin-lift system).
 """
 
@@ -155,7 +155,8 @@ def rhs_function(P=None, force_ned=(0.0, 0.0, 0.0), point_body=(0.0, 0.0, 0.0)) 
 
 @dataclass
 class HelicopterLinearization:
-    """``dx/dt = A dx + B du`` about the trim ``(x0, u0)``.
+    """``dx/dt = A dx + B du`` about the trim ``(x0, u0)``; the outputs are the states
+    (``C = I``, ``D = 0``: :meth:`ss`).
 
     ``A`` (9x9), ``B`` (9x4) numpy; ``inputs`` ``"blade"`` (``B`` per rad of blade angle) or
     ``"stick"`` (per inch); ``B_blade`` always per rad and ``B_stick = B_blade L`` per inch;
@@ -179,6 +180,34 @@ class HelicopterLinearization:
     P: dict
     force_ned: tuple = (0.0, 0.0, 0.0)
     point_body: tuple = (0.0, 0.0, 0.0)
+
+    @property
+    def n_states(self) -> int:
+        return self.A.shape[0]
+
+    @property
+    def C(self) -> np.ndarray:
+        """The outputs are the states: the identity (n x n)."""
+        return np.eye(self.n_states)
+
+    @property
+    def D(self) -> np.ndarray:
+        return np.zeros((self.n_states, self.B.shape[1]))
+
+    @property
+    def output_names(self) -> tuple:
+        return tuple(self.state_names)
+
+    def eigenvalues(self) -> np.ndarray:
+        return np.linalg.eigvals(self.A)
+
+    def ss(self, name: str | None = None):
+        """A control.StateSpace (python-control, continuous) with named states, inputs and
+        outputs (the outputs are the states)."""
+        import control
+        return control.ss(self.A, self.B, self.C, self.D, states=list(self.state_names),
+                          inputs=list(self.input_names), outputs=list(self.output_names),
+                          name=name or f"uh60_{self.inputs}")
 
 
 #: the old name (twinlift.linearize.Linearization)

@@ -605,8 +605,11 @@ class StepLinearization:
     The step (twinlift.flight.simulate.step_function, CasADi's VM: the same expressions as the
     compiled one) is differentiated exactly; its projection onto the cable constraints
     makes the x part of Phi land in the tangent space, so ``Phi_r = L Phi T``.
+    Outputs ``dy = C s + D d``: OUTPUT_NAMES (Eq. 50 then the tensions; ft, rad, lb), as the
+    continuous model's; inputs the blade angles (twinlift.signals.CONTROLS, rad).
     eigenvalues(): z of Phi_r; continuous(): log(z) / dt, the continuous-time equivalents
-    (principal branch) to compare with the continuous model."""
+    (principal branch) to compare with the continuous model; ss(): a discrete
+    python-control StateSpace (sampling time dt)."""
 
     Phi: np.ndarray
     Gamma: np.ndarray
@@ -616,9 +619,33 @@ class StepLinearization:
     dt: float
     basis: Basis
     x0: np.ndarray
+    input_names: tuple = tuple(signals.CONTROLS)
+    output_names: tuple = OUTPUT_NAMES
+
+    @property
+    def A(self) -> np.ndarray:
+        """Phi, under the name of python-control's state matrix."""
+        return self.Phi
+
+    @property
+    def B(self) -> np.ndarray:
+        """Gamma, under the name of python-control's input matrix."""
+        return self.Gamma
+
+    @property
+    def n_states(self) -> int:
+        return self.Phi.shape[0]
 
     def eigenvalues(self) -> np.ndarray:
         return np.linalg.eigvals(self.Phi)
+
+    def ss(self, name: str | None = None):
+        """A discrete control.StateSpace (python-control; sampling time dt, s) with named
+        states, inputs and outputs: s[k+1] = Phi s[k] + Gamma d[k], dy[k] = C s[k] + D d[k]."""
+        import control
+        return control.ss(self.Phi, self.Gamma, self.C, self.D, self.dt, states=list(self.state_names),
+                          inputs=list(self.input_names), outputs=list(self.output_names),
+                          name=name or "twinlift_step")
 
     def continuous(self) -> np.ndarray:
         z = self.eigenvalues().astype(complex)
