@@ -2,7 +2,7 @@
 
 The paper's gains (its Ref. 14) are not public; ``sas.yaml`` holds an engineering choice made
 by the single-axis pole-placement rule of :func:`design_gains` on the hover linearization of
-one free UH-60A (:func:`twinlift.linear.single.linearize`); ``scripts/sas_design.py`` applies the
+one free UH-60A (:func:`twinlift.linear.linearize_helicopter`); ``scripts/sas_design.py`` applies the
 rule, prints the gains and the hover eigenvalues with and without the SAS (``docs/sas.md``).
 
 Gains, order :data:`twinlift.control.sas.GAIN_NAMES` = ``(K_w, K_q, K_theta, K_p, K_phi, K_r)``:
@@ -83,7 +83,7 @@ def design_targets() -> dict:
 def design_gains(A, B_stick, targets: dict | None = None) -> np.ndarray:
     """Gains ``(K_w, K_q, K_theta, K_p, K_phi, K_r)`` by single-axis pole placement.
 
-    ``A`` (9x9) and ``B_stick`` (9x4, per inch) of :func:`twinlift.linear.single.linearize`
+    ``A`` (9x9) and ``B_stick`` (9x4, per inch) of :func:`twinlift.linear.linearize_helicopter`
     (states ``u, v, w, p, q, r, phi, theta, psi``; inputs ``delta_c, delta_e, delta_a,
     delta_p``). Each SAS loop is closed on its own axis, keeping only the on-axis damping
     derivative and control power (``Z_w = A[w,w]``, ``Z_c = B[w,c]``, ``M_q = A[q,q]``,
