@@ -63,6 +63,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import signals
+from ..aero.uh60 import ROTOR_DYNAMIC_STATES
 from ..errors import ConfigError
 
 #: |lambda| (1/s) below which a root of the twin-lift system is neutral
@@ -109,10 +110,10 @@ COORDINATES = {
 ANGLES = ("phi1", "phi2", "theta1", "theta2", "psi1", "psi2", "psi3", "theta3", "phi4", "theta4", "psi4")
 #: elastic cables: the four cable-length changes (ft)
 STRETCH = ("stretch1", "stretch2", "stretch3", "stretch4")
-#: the dynamic rotor's states, of one helicopter (twinlift.aero.uh60.ROTOR_DYNAMIC_STATES) and
-#: of the system's two (twinlift.signals.ROTOR_STATES)
-_INFLOW = ("lambda0", "lambda1s", "lambda1c")
-_FLAPPING = ("a1", "b1")
+#: the dynamic rotor's states of one helicopter (twinlift.aero.uh60.ROTOR_DYNAMIC_STATES; the
+#: system's twinlift.signals.ROTOR_STATES are these with _1, _2): inflow and flapping
+_INFLOW = tuple(n for n in ROTOR_DYNAMIC_STATES if n.startswith("lambda"))
+_FLAPPING = tuple(n for n in ROTOR_DYNAMIC_STATES if not n.startswith("lambda"))
 
 #: the groups of coordinates that name a mode: group -> its coordinates, for both models (one
 #: helicopter's states; the twin-lift system's COORDINATES, STRETCH and rotor states). A model
