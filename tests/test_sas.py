@@ -457,15 +457,17 @@ def test_one_helicopters_modes_are_the_packages_mode_with_its_figures(free):
 def test_the_dynamic_rotors_modes_are_named_by_the_one_groups_table(dynamic_hover):
     """One helicopter with the dynamic rotor: its rotor modes belong to the groups the
     twin-lift system's rotor modes belong to ("rotor inflow", "rotor flapping" of
-    linear.GROUPS); the uniform-inflow root is docs/uh60.md 11.7's -17.19 /s."""
+    linear.GROUPS). The roots are docs/uh60.md 11.7's: the uniform inflow -17.19 /s, the
+    inflow-roll pair -26.05 +- 0.88j /s, the pitch-flapping subsidence -5.148 /s."""
     from twinlift import linear
     ml = linear.modes(dynamic_hover)
-    fastest = ml[0]
-    assert fastest.eig.real == pytest.approx(-17.19, abs=0.01)
-    assert fastest.group == "rotor inflow" and fastest.name == "rotor inflow subsidence"
-    assert fastest.dominant == "lambda0"
-    # the tip-path plane leads the next root (-12.95 +- 0.59j, "flapping-roll" in docs/uh60.md);
-    # the third fast root (-10.63 +- 2.72j) is led by the roll rate the flapping lags behind
-    assert ml[1].group == "rotor flapping" and ml[1].name.startswith("rotor flapping-roll")
+    inflow = linear.find(ml, "rotor inflow subsidence")
+    assert inflow.eig.real == pytest.approx(-17.19, abs=0.01) and inflow.eig.imag == 0.0
+    assert inflow.group == "rotor inflow" and inflow.dominant == "lambda0"
+    pair = ml[0]
+    assert pair.eig == pytest.approx(-26.05 + 0.88j, abs=0.01)
+    assert pair.group == "rotor inflow" and pair.name == "rotor inflow-roll subsidence pair"
+    pitch = linear.find(ml, "flapping subsidence")
+    assert pitch.eig.real == pytest.approx(-5.148, abs=0.001) and pitch.name == "pitch-rotor flapping subsidence"
     assert all(m.omega_n > 8.0 for m in ml if m.group.startswith("rotor"))
     assert set(linear.GROUPS["rotor inflow"]) >= set(uh60.ROTOR_DYNAMIC_STATES[:3])
