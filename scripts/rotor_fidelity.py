@@ -301,7 +301,7 @@ def time_constants():
     ct_tr = r.thrust_tr_lb / (rho * math.pi * rt.radius**2 * (rt.omega * rt.radius) ** 2)
     lam_tr = math.sqrt(ct_tr / 2)
     # the dynamic rotor's rotor block (body held), with the moment forcing of Pitt-Peters
-    block = np.linalg.eigvals(lz.linearize(P, 0.0, rotor_model="dynamic").A[9:, 9:])
+    block = np.linalg.eigvals(linear.linearize_helicopter(P, 0.0, rotor_model="dynamic").A[9:, 9:])
     slow = max(block, key=lambda e: e.real)
     fast = min((e for e in block if abs(e.imag) > 1e-9), key=lambda e: e.real)
     k_eff = lam0 / (lam0 + a_sigma / 16)  # quasi-static cyclic inflow: Lock number times this

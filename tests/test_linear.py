@@ -627,13 +627,16 @@ def test_the_systems_modes_are_the_packages_mode_with_its_figures(lins):
 
 
 def test_the_dynamic_rotors_system_modes_share_the_helicopters_rotor_groups(dynamic):
-    """The twin-lift system with the dynamic rotor: its rotor modes (all faster than 8 rad/s)
-    fall in the groups one helicopter's do (tests/test_sas.py: "rotor inflow", "rotor
-    flapping"), the members of the one table's rows that name the system's rotor states."""
+    """The twin-lift system with the dynamic rotor: its rotor modes fall in the groups one
+    helicopter's do (tests/test_sas.py: "rotor inflow", "rotor flapping"), the rows of the one
+    table that also list the system's rotor states; each is led by a rotor state, and every
+    mode faster than 15 rad/s (the inflow's, docs/uh60.md 11.7) is one of them."""
     from twinlift import linear, signals
     ml = linear.modes(dynamic[2]["bare"])
     rotor = [m for m in ml if m.group in ("rotor inflow", "rotor flapping")]
-    assert rotor and all(m.omega_n > 8.0 for m in rotor)
+    assert {m.group for m in rotor} == {"rotor inflow", "rotor flapping"}
+    assert all(m.dominant in signals.ROTOR_STATES for m in rotor)
+    assert all(m in rotor for m in ml if m.omega_n > 15.0)
     assert set(linear.GROUPS["rotor inflow"]) & set(signals.ROTOR_STATES) == \
         {n for n in signals.ROTOR_STATES if n.startswith("lambda")}
     assert list(ml[0].shares)[-2:] == ["rotor inflow", "rotor flapping"]
