@@ -51,6 +51,13 @@ CASES = [
      [], f"{F}: system.aero.uh60.mr_inflow_moments: expected 1 or no entry with system.rotor_model: dynamic (its "
      "Pitt-Peters inflow has the skew and the moment forcing, and its trim their steady state; docs/uh60.md 11.7), "
      "got 0"),
+    ("turbulence-model", "atmosphere:\n  turbulence: {model: dryden_field}\n", [],
+     f"{F}: atmosphere.turbulence.model: expected one of 'dryden' or 'dryden_line', got 'dryden_field'"),
+    ("turbulence-lines-of-the-line-model", "atmosphere:\n  turbulence: {model: dryden_line, lines: 32}\n", [],
+     f"{F}: atmosphere.turbulence.lines: expected no lines with model dryden_line (the turning-bands lines "
+     "belong to model dryden, the field), got 32"),
+    ("turbulence-lines", "atmosphere:\n  turbulence: {lines: 4}\n", [],
+     f"{F}: atmosphere.turbulence.lines: expected a number >= 8, got 4"),
     ("unknown-segment", SEG3.replace("{channel: xbar, start_s: 5, duration_s",
                                      "{channel: xbar, start_s: 5, duraton_s"), [],
      f"{F}: mission.segments[1].duraton_s: unknown key (did you mean 'duration_s'?); valid keys here: "

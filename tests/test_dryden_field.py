@@ -1,4 +1,4 @@
-"""Tests of twinlift.dryden_field (Dryden turbulence as a frozen 3-D field, turning bands).
+"""Tests of twinlift.air.dryden_field (Dryden turbulence as a frozen 3-D field, turning bands).
 
 The references are written out here, not taken from the module:
 
@@ -33,8 +33,8 @@ from scipy.integrate import quad
 from scipy.linalg import expm
 from scipy.signal import welch
 
-from twinlift import atmosphere as at
-from twinlift import dryden_field as dfield
+from twinlift.air import atmosphere as at
+from twinlift.air import dryden_field as dfield
 
 KT = 1852.0 / 1097.28
 

@@ -1,6 +1,7 @@
 """Weather (issue 12): trims in steady wind and steady flight, the air at each body in a
 flown mission, gusts arriving with their delay, turbulence from its seed, and every number
-a run-time input (no compile). The Dryden engine itself: tests/test_atmosphere.py."""
+a run-time input (no compile). The Dryden engines themselves: tests/test_atmosphere.py (the
+1-D record, model dryden_line) and tests/test_dryden_field.py (the field, model dryden)."""
 
 from __future__ import annotations
 
@@ -15,6 +16,8 @@ from twinlift.air import atmosphere
 from twinlift.model import system
 from twinlift.model.structure import Plant, Structure
 from twinlift.flight import trim
+from twinlift.air import dryden_field
+from twinlift.air import points as air_data
 from twinlift.aero.frames import KT
 from twinlift.flight.trim_single import trim_single
 
@@ -127,7 +130,9 @@ def test_a_gust_arrives_at_each_body_with_its_delay():
 
 
 def test_turbulence_is_reproducible_from_its_seed_and_matches_the_engine():
-    sets = [*HOVER, "mission.end_time_s=5", "atmosphere.wind.speed_kt=10",
+    # (the blended heading policy, as the turbulent examples: with Table 3's K_P = 0 on the
+    # headings a seed may turn a helicopter past the 30-deg monitor within 5 s)
+    sets = [*HOVER, "mission.end_time_s=5", "atmosphere.wind.speed_kt=10", "mission.heading={policy: blended}",
             "atmosphere.turbulence={intensity: moderate, seed: 3}"]
     a = Mission.from_yaml(EX / "paper_mission.yaml", sets).run()
     b = Mission.from_yaml(EX / "paper_mission.yaml", sets).run()
@@ -138,6 +143,41 @@ def test_turbulence_is_reproducible_from_its_seed_and_matches_the_engine():
     # the moderate Dryden intensity at the rotors' height: sigma_w = 0.1 W20 = 5.06 ft/s
     p = atmosphere.dryden_parameters(150.0, 30 * KT)
     assert p.sigma_w == pytest.approx(5.06, abs=0.01)
+
+
+def _turbulence(setup, t):
+    """(N, 12, 3) turbulence (plant air minus the mean wind the controller is given)."""
+    a = setup.air(t)
+    return (a[signals.AIR.slice("plant")] - a[signals.AIR.slice("controller")]).T.reshape(t.size, -1, 3)
+
+
+def test_each_body_samples_the_field_and_the_line_model_one_record():
+    """model dryden (the default): the air of every point is the field's at its nominal
+    position (the engine, twinlift.air.dryden_field, fed the provider's positions, gives the same
+    numbers), so the two helicopters, side by side across a wind from 135 deg, meet different
+    gusts. model dryden_line: every point reads one 1-D record along the formation's path at
+    its offset along the wind, so the helicopters (1.3 ft apart along it) meet the same
+    turbulence, delayed by 0.04 s (the earlier model, kept to reproduce earlier results)."""
+    sets = [*HOVER, "mission.end_time_s=2", "atmosphere.wind={speed_kt: 10, from_deg: 135}",
+            "atmosphere.turbulence={intensity: moderate, seed: 3}"]
+    m = Mission.from_yaml(EX / "paper_mission.yaml", sets)
+    setup = m.prepare()
+    t = np.arange(setup.n_steps + 1) * setup.dt
+    turb = _turbulence(setup, t)
+    cfg = m.config
+    ft = dryden_field.FormationTurbulence(t, setup.air._points, air_data.field_groups(), air_data.field_spec(cfg),
+                                          air_data.spec(cfg))
+    np.testing.assert_allclose(turb, ft.at(t, setup.air._points(t)), atol=1e-9)
+    i1, i2 = signals.AIR_POINTS.index("mr_1"), signals.AIR_POINTS.index("mr_2")
+    assert np.abs(turb[:, i1] - turb[:, i2]).max() > 0.5
+    heights = {g["name"]: g["height_ft"] for g in setup.air.field.groups}
+    assert heights["helicopters"] > heights["bar"] > heights["load"]
+    line = Mission.from_yaml(EX / "paper_mission.yaml", [*sets, "atmosphere.turbulence.model=dryden_line"]).prepare()
+    assert line.air.field is None
+    tl = _turbulence(line, t)
+    assert np.abs(tl[:, i1]).max() > 0.5
+    for c in range(3):
+        assert np.corrcoef(tl[:, i1, c], tl[:, i2, c])[0, 1] > 0.99
 
 
 @pytest.mark.parametrize("item", ["system.aero.load.C_x=1.234", "system.aero.uh60.mr_lift_slope=5.9",

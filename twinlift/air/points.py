@@ -7,10 +7,15 @@ commanded path (the commanded displacement of xbar, ybar and the load height, pl
 trim's steady velocity). The air is sampled there, not at the bodies' actual positions:
 these differ by the tracking errors and the load's swing (a few feet in the paper's
 mission), small next to the scales of the wind field (gust build-up lengths of hundreds of
-feet, Dryden scale lengths of 150-1000 ft), so the air of a whole mission is computed
+feet, Dryden scale lengths of 25-1000 ft), so the air of a whole mission is computed
 before it flies and the compiled step takes it as an input (a new wind or seed never
-recompiles). The reference point of the frozen turbulence field and of the gust fronts is
-the load.
+recompiles). The reference point of the gust fronts (and of the 1-D turbulence record of
+model dryden_line) is the load.
+
+Turbulence (model dryden): three frozen Dryden fields (twinlift.air.dryden_field), one for the
+two helicopters' ten points, one for the bar, one for the load (field_groups), each with
+the intensities and scale lengths of its own height and convected by the mean wind there;
+each point samples its group's field at its own nominal position.
 
 The step's air input (signals.AIR) holds the plant's air (mean wind with shear, gusts,
 turbulence) and the air the controller's model assumes (atmosphere.controller_knows: the
@@ -32,7 +37,9 @@ from ..aero.frames import DEG, KT
 
 def spec(cfg: config.MissionFile):
     """The atmosphere of a mission file in the engine's terms (atmosphere.AtmosphereSpec:
-    ft/s, rad). The engine (scipy) is imported only for missions with weather."""
+    ft/s, rad): the mean wind, the gusts and, for model dryden_line, the 1-D turbulence
+    record (model dryden's field: field_spec). The engine (scipy) is imported only for
+    missions with weather."""
     from . import atmosphere as atm
     a = cfg.atmosphere
     gusts = tuple(atm.Gust(amplitude_fps=g.amplitude_fps, length_ft=g.length_ft, from_rad=g.from_deg * DEG,
@@ -43,6 +50,7 @@ def spec(cfg: config.MissionFile):
     if a.turbulence is not None:
         t = a.turbulence
         vmin = t.min_convection_fps
+    if a.turbulence is not None and a.turbulence.model == "dryden_line":
         h = t.reference_height_ft if t.reference_height_ft is not None else reference_height(cfg)
         if t.sigma_fps is not None or t.scale_ft is not None:
             base = atm.dryden_parameters(h, atm.INTENSITY_W20_KT[t.intensity] * KT)
@@ -56,9 +64,38 @@ def spec(cfg: config.MissionFile):
                               min_convection_fps=vmin)
 
 
+def field_spec(cfg: config.MissionFile):
+    """Model dryden's turbulence in the engine's terms (dryden_field.FieldSpec), or None
+    (calm, or model dryden_line)."""
+    t = cfg.atmosphere.turbulence
+    if t is None or t.model != "dryden":
+        return None
+    from . import atmosphere as atm
+    from . import dryden_field as dfield
+    W20 = atm.INTENSITY_W20_KT[t.intensity] * KT
+    common = dict(seed=t.seed, height_ft=t.reference_height_ft, min_convection_fps=t.min_convection_fps,
+                  lines=t.lines if t.lines is not None else dfield.DEFAULT_LINES)
+    return dfield.FieldSpec(W20_fps=W20, sigma_fps=None if t.sigma_fps is None else tuple(t.sigma_fps),
+                            L_ft=None if t.scale_ft is None else tuple(t.scale_ft), **common)
+
+
+def field_groups():
+    """The groups of air points that sample one turbulence field each
+    (dryden_field.PointGroup): the two helicopters' ten points (one field, so that their
+    separation decorrelates them; height and speed from the two main rotor hubs), the bar,
+    the load."""
+    from .dryden_field import PointGroup
+    names = signals.AIR_POINTS
+    heli = tuple(k for k, n in enumerate(names) if n.endswith(("_1", "_2")))
+    bar, load = names.index("bar"), names.index("load")
+    return (PointGroup("helicopters", 0, heli, (names.index("mr_1"), names.index("mr_2"))),
+            PointGroup("bar", 1, (bar,), (bar,)),
+            PointGroup("load", 2, (load,), (load,)))
+
+
 def reference_height(cfg: config.MissionFile) -> float:
-    """Height (ft) at which the turbulence's intensities and scales are taken: the main
-    rotors' at the trim (an engineering choice: the helicopters' rotors meet most of the
+    """Height (ft) at which the 1-D turbulence record's intensities and scales are taken
+    (model dryden_line): the main rotors' at the trim (an engineering choice: the helicopters' rotors meet most of the
     air's forces), clamped to the low-altitude range 10-1000 ft."""
     from ..model import geometry
     x = geometry.hover_state(config.merged_parameters(cfg), load_position=(0.0, 0.0, -cfg.trim.load_height_ft),
@@ -119,6 +156,7 @@ class Provider:
         self.calm = cfg.atmosphere.calm()
         self.knows = cfg.atmosphere.controller_knows
         self.n = setup.n_steps
+        self.warnings: list[str] = []  # pre-flight notes (mission.preflight_warnings)
         if self.calm:
             return
         from . import atmosphere as atm
@@ -132,6 +170,12 @@ class Provider:
         ref = self._displacement(t_all) + self.p0[-1]
         reach = float(np.abs(self.p0[:, :2] - self.p0[-1, :2]).max()) * math.sqrt(2.0) + 50.0
         self.mass = atm.AirMass(t_all, ref, self.spec, reach_ft=reach)
+        self.field = None
+        fs = field_spec(cfg)
+        if fs is not None:
+            from . import dryden_field as dfield
+            self.field = dfield.FormationTurbulence(t_all, self._points, field_groups(), fs, self.spec)
+            self.warnings = list(self.field.warnings)
 
     def _displacement(self, t) -> np.ndarray:
         """(N, 3) commanded displacement of the formation from its trim position (ft, z down)."""
@@ -160,7 +204,8 @@ class Provider:
             return out
         pts = self._points(t)
         av = self.mass.at(t, pts)
-        out[signals.AIR.slice("plant")] = av.total.reshape(len(t), -1).T
+        total = av.total if self.field is None else av.total + self.field.at(t, pts)
+        out[signals.AIR.slice("plant")] = total.reshape(len(t), -1).T
         if self.knows == "mean":
             out[signals.AIR.slice("controller")] = av.mean.reshape(len(t), -1).T
         return out

@@ -38,7 +38,7 @@ from pathlib import Path
 #: data packages: editing them does not invalidate compiled code
 NOT_IN_FUNCTIONS = {"cli", "config", "campaign", "data", "io", "analysis", "linear", "generated", "examples",
                     "__init__.py", "__main__.py", "_legacy.py", "version.py", "errors.py", "notices.py",
-                    "model/params.py", "aero/ratings.py", "air/atmosphere.py",
+                    "model/params.py", "aero/ratings.py", "air/atmosphere.py", "air/points.py", "air/dryden_field.py",
                     "control/commands.py", "control/routes.py", "control/sas_gains.py", "control/gains.py",
                     "flight/trim.py", "flight/settle.py", "flight/trim_single.py", "flight/mission.py",
                     "flight/monitor.py", "flight/fly.py", "flight/run.py"}

@@ -267,17 +267,34 @@ class Gust(_Strict):
 class Turbulence(_Strict):
     """Dryden turbulence, MIL-F-8785C low-altitude forms, reproducible from its seed.
 
+    model dryden (the default): a frozen 3-D field that each body samples at its own
+    position, convected by the mean wind at its height, with the intensities and scale
+    lengths of its height (the helicopters', the bar's and the load's: twinlift.air.dryden_field,
+    docs/atmosphere.md section 7); lines: the field's turning-bands lines (default 64).
+    model dryden_line: the earlier model, one 1-D record frozen in the mean wind that every
+    point samples along the formation's path, with the parameters of one height (the main
+    rotors'), kept to reproduce earlier results (docs/atmosphere.md section 6).
+
     intensity sets the wind at 20 ft that the intensities scale with (light 15, moderate
     30, severe 45 kt); sigma_fps and scale_ft, if given, replace sigma_u = sigma_v = sigma_w
-    and L_u = L_v = L_w (one number) or give them per component ([u, v, w])."""
+    and L_u = L_v = L_w (one number) or give them per component ([u, v, w]), for every body;
+    reference_height_ft, if given, is the height of every body's parameters."""
 
-    model: Literal["dryden"] = "dryden"
+    model: Literal["dryden", "dryden_line"] = "dryden"
     intensity: Literal["light", "moderate", "severe"] = "light"
     sigma_fps: Optional[list[Number]] = None
     scale_ft: Optional[list[Number]] = None
     seed: Int = Field(0, ge=0, le=2**63 - 1)
     reference_height_ft: Optional[Number] = Field(None, ge=10.0, le=1000.0)
     min_convection_fps: Number = Field(10.0, gt=0.0, le=100.0)
+    lines: Optional[Int] = Field(None, ge=8, le=512)
+
+    @model_validator(mode="after")
+    def _lines_only_for_the_field(self):
+        if self.lines is not None and self.model != "dryden":
+            raise At(("lines",), f"expected no lines with model {self.model} (the turning-bands lines "
+                                 f"belong to model dryden, the field), got {show(self.lines)}")
+        return self
 
     @field_validator("sigma_fps", "scale_ft", mode="before")
     @classmethod

@@ -294,7 +294,8 @@ class Setup:
 
 def preflight_warnings(setup) -> list[str]:
     """What the trim says before the flight: controls close to their limits (below
-    mission.failure.min_trim_margin_deg) and rotor power above the UH-60A's ratings."""
+    mission.failure.min_trim_margin_deg) and rotor power above the UH-60A's ratings; and
+    what the air's provider notes (a turbulence field on a coarsened grid)."""
     from ..aero import ratings
     out = []
     lo, hi = setup.limits
@@ -324,4 +325,4 @@ def preflight_warnings(setup) -> list[str]:
         r = ratings.check_power(hp)
         if r:
             out.append(f"helicopter {i + 1} needs {hp:,.0f} hp at the trim: {r}")
-    return out
+    return out + list(getattr(setup.air, "warnings", ()))
