@@ -318,7 +318,7 @@ def test_the_field_psd_reference_is_the_8785c_spectrum_without_interpolation():
 def test_temporal_psd_of_a_body_moving_through_the_field(case):
     """A body crossing the field at V = 30 ft/s: Welch PSD (nperseg 2**13, two seeds of 2**18
     steps at 0.02 s: 64 segments) against ``field_psd`` (the 8785C spectrum at V through the
-    interpolation on the field's grid, ds = 0.5 ft here: 0.91 of it at 2.5 Hz for u) in 8 log
+    interpolation on the field's grid, ds = 0.44 ft here: 0.93 of it at 2.5 Hz for u) in 8 log
     bands from max(0.3 V/(2 pi L), 4 bins) to 2.5 Hz. L = 120, 120, 40 ft (scaled down so that
     a record crosses 1,300 L_u). Each band within the directions' quadrature error (3.5 %
     along the wind axis, 8 % across it: test_line_directions_and_their_quadrature) plus three
@@ -340,8 +340,8 @@ def test_temporal_psd_of_a_body_moving_through_the_field(case):
         assert ft.groups[0]["slowest_fps"] == pytest.approx(V, rel=1e-9)
         f, Gs = welch(turb @ at._turbulence_axes(0.0).T, fs=1 / dt, nperseg=nper, axis=0)
         G = G + Gs / 2
-    ds = ft.groups[0]["ds_ft"]  # min(0.5 ft, L_w/50, 0.0444 V/2 Hz) = 0.5 ft
-    assert ds == 0.5
+    ds = ft.groups[0]["ds_ft"]  # min(L_w/50, 0.0444 V/3 Hz, 0.5 ft) = 0.44 ft
+    assert ds <= 0.5
     for c in range(3):
         lo = max(0.3 * V / (2 * math.pi * L[c]), 4 * f[1])
         k = (f >= lo) & (f <= 2.5)
@@ -439,12 +439,15 @@ def test_a_long_mission_coarsens_the_grid_with_a_warning():
 
     g = [dfield.PointGroup("body", 0, (0,), (0,))]
     fine = dfield.FormationTurbulence(t, positions, g, dfield.FieldSpec(sigma_fps=sig, L_ft=L), atmo)
-    assert not fine.warnings and fine.scale == 1 and fine.groups[0]["ds_ft"] == 0.5
+    ds = fine.groups[0]["ds_ft"]
+    assert not fine.warnings and fine.scale == 1
     small = fine.nbytes // 3
     coarse = dfield.FormationTurbulence(t, positions, g, dfield.FieldSpec(sigma_fps=sig, L_ft=L, max_bytes=small),
                                         atmo)
-    assert coarse.scale == 4 and coarse.groups[0]["ds_ft"] == 2.0 and coarse.nbytes <= small
-    assert len(coarse.warnings) == 1 and "4 times coarser (2 ft)" in coarse.warnings[0]
+    assert coarse.scale == 4 and coarse.groups[0]["ds_ft"] == 4 * ds and coarse.nbytes <= small
+    assert len(coarse.warnings) == 1 and f"4 times coarser ({4 * ds:g} ft)" in coarse.warnings[0]
+    # the coarser grid resolves a quarter of the frequency (the warning's figure)
+    assert coarse.groups[0]["resolved_hz"] == pytest.approx(fine.groups[0]["resolved_hz"] / 4)
     # a small scale length refines the grid: 50 cells per L
     short = dfield.FormationTurbulence(t[:200], positions, g, dfield.FieldSpec(sigma_fps=sig, L_ft=(300, 300, 10)),
                                        atmo)

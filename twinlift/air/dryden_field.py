@@ -88,12 +88,13 @@ __all__ = [
 DEFAULT_LINES = 64
 
 #: the most memory a mission's field records may take (bytes; 16 per grid point of a line:
-#: three float32 components and a pad). ENGINEERING CHOICE: a 3,000-s hover in a 10-kt wind needs about 250 MB at
-#: ds = 0.5 ft; beyond the limit the grid spacing doubles until it fits (a pre-flight warning
-#: says so, with the frequency the coarser grid still resolves).
-MAX_FIELD_BYTES = 256 * 2**20
+#: three float32 components and a pad). ENGINEERING CHOICE, of the order of a 3,000-s
+#: mission's own series (155 columns x 240,000 rows of float64: 300 MB); beyond it every
+#: group's grid doubles until the records fit (a pre-flight warning says so, with the
+#: frequency the coarser grid still resolves).
+MAX_FIELD_BYTES = 512 * 2**20
 
-#: the records' grid is at most min(L)/MIN_CELLS_PER_SCALE (and ds_ft): linear interpolation
+#: the records' grid is at most min(L)/MIN_CELLS_PER_SCALE: linear interpolation
 #: between grid points keeps 2/3 + rho(ds)/3 of the variance (rho the line correlation), at
 #: least 98.2 % with 50 cells per scale length. ENGINEERING CHOICE.
 MIN_CELLS_PER_SCALE = 50.0
@@ -107,11 +108,12 @@ MIN_CELLS_PER_SCALE = 50.0
 #: (5 % at 0.089, 20 % at 0.226; docs/atmosphere.md section 7.3).
 RESOLUTION_FACTOR = 0.1394 / math.pi
 
-#: each group's grid resolves this frequency (Hz) at its slowest speed through the field:
-#: ds <= RESOLUTION_FACTOR V_slowest / RESOLVED_HZ. ENGINEERING CHOICE: the band the rotors'
-#: spectra are checked in (0.05-2 Hz); above a few hertz a point-sampled gust overstates what a
-#: 54-ft rotor disc averages anyway.
-RESOLVED_HZ = 2.0
+#: each group's grid resolves this frequency (Hz), 10 % loss, at its slowest speed through
+#: the field: ds <= RESOLUTION_FACTOR V_slowest / RESOLVED_HZ (0.47 ft at the rotors in a 10-kt
+#: wind, 0.15 ft at the 10-ft/s floor, 1.8 ft at 70 kt). ENGINEERING CHOICE: the rotors' spectra
+#: are checked up to 2 Hz, where the loss is then 5 %; above a few hertz a point-sampled gust
+#: overstates what a 54-ft rotor disc averages anyway.
+RESOLVED_HZ = 3.0
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 _SEED_TAG = 0x7E1D  # keeps the field's streams apart from the 1-D record's
@@ -203,15 +205,16 @@ def _propagate(Phi: np.ndarray, G: np.ndarray, x0: np.ndarray, eta: np.ndarray, 
     ``lfilter`` pass per state over all runs, in the order the triangle allows (no Python
     loop over samples; each state's array contiguous)."""
     n, m = eta.shape[1:]
-    w = np.tensordot(G, eta, axes=(1, 0))  # (3, n, m)
     y = np.empty((3, n, m + 1))
     drive = np.empty((n, m + 1))
     order = (0, 1, 2) if lower else (2, 1, 0)
     done = []
     for i in order:
         drive[:, 0] = x0[:, i]
-        d = drive[:, 1:]
-        d[...] = w[i]
+        d = drive[:, 1:]  # G eta, written out: a BLAS call on a 3-long dimension costs more
+        np.multiply(eta[0], G[i, 0], out=d)  # (and spawns threads on a busy machine)
+        d += G[i, 1] * eta[1]
+        d += G[i, 2] * eta[2]
         for j in done:
             d += Phi[i, j] * y[j, :, :-1]
         y[i] = lfilter([1.0], [1.0, -Phi[i, i]], drive, axis=1)
@@ -260,7 +263,9 @@ def _lines(filt: LineFilter, k_lo: np.ndarray, k_hi: np.ndarray, seeds, out: np.
                 streams[i][which].standard_normal(out=draw[:c])
                 eta[:, a, :c] = draw[:c].T
             y = _propagate(Phi, G, x[active], eta, lower)
-            v = np.tensordot(C, y, axes=(0, 0))  # (n, m + 1): y at steps k .. k + m
+            v = C[0] * y[0]  # (n, m + 1): y at steps k .. k + m
+            v += C[1] * y[1]
+            v += C[2] * y[2]
             v *= gain[active, None]
             for a, i in enumerate(active):
                 c = int(cnt[a])
@@ -291,6 +296,14 @@ def line_directions(n: int, rng: np.random.Generator) -> np.ndarray:
     phi = 2.0 * math.pi * np.mod(i * _GOLDEN + b, 1.0)
     st = np.sqrt(1.0 - mu * mu)
     return np.stack([mu, st * np.cos(phi), st * np.sin(phi)], axis=1)
+
+
+def _project(p: np.ndarray, Ut: np.ndarray) -> np.ndarray:
+    """p (m, 3) @ Ut (3, n), written out (three products: no BLAS threads for a 3-long sum)."""
+    q = p[:, 0:1] * Ut[0]
+    q += p[:, 1:2] * Ut[1]
+    q += p[:, 2:3] * Ut[2]
+    return q
 
 
 def _seed_root(seed) -> int:
@@ -356,9 +369,11 @@ class DrydenField:
         p = _array("points", points, last=3).reshape(-1, 3)
         if p.size == 0:
             return
-        s = p @ self.U.T
-        np.minimum(self._lo, s.min(axis=0), out=self._lo)
-        np.maximum(self._hi, s.max(axis=0), out=self._hi)
+        Ut = self.U.T
+        for j in range(0, p.shape[0], 2048):  # (bounded temporaries)
+            s = _project(p[j:j + 2048], Ut)
+            np.minimum(self._lo, s.min(axis=0), out=self._lo)
+            np.maximum(self._hi, s.max(axis=0), out=self._hi)
 
     def grid_range(self, ds: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """First and last grid index (k_lo, k_hi) of each line's record at spacing ds (the
@@ -433,7 +448,7 @@ class DrydenField:
         for j in range(0, p.shape[0], rows):
             x = p[j:j + rows]
             m = x.shape[0]
-            q = np.dot(x, Ud)
+            q = _project(x, Ud)
             q += base  # (m, lines): the fractional record row of each point on each line
             # (cover() keeps a cell beyond the covered projections: a covered point is inside)
             if np.any(q.min(axis=0) < bottom) or np.any(q.max(axis=0) >= top + 1.0):
@@ -468,7 +483,7 @@ class FieldSpec:
     ``atmosphere.dryden_parameters`` at the group's height (or at ``height_ft`` for every
     group when it is given); ``sigma_fps`` and/or ``L_ft`` (three numbers each: u, v, w;
     8785C lengths), if given, replace them for every group (with both, W20_fps is not
-    needed). ``seed`` (int >= 0), ``lines``, ``ds_ft`` (the records' grid, ft),
+    needed). ``seed`` (int >= 0), ``lines``, ``ds_ft`` (None, or the largest grid spacing, ft),
     ``max_bytes`` (the records' memory limit; beyond it ds doubles until they fit),
     ``min_convection_fps`` (V_min, as ``atmosphere.AtmosphereSpec``).
     """
@@ -479,7 +494,7 @@ class FieldSpec:
     L_ft: tuple | None = None
     seed: int = 0
     lines: int = DEFAULT_LINES
-    ds_ft: float = atm.DEFAULT_DS_FT
+    ds_ft: float | None = None
     max_bytes: int = MAX_FIELD_BYTES
     min_convection_fps: float = atm.DEFAULT_MIN_CONVECTION_FPS
 
@@ -501,7 +516,7 @@ class FieldSpec:
         _seed_root(self.seed)
         if not atm._is_seed_int(self.lines) or self.lines < 1:
             raise ValueError(f"lines must be a positive integer, got {self.lines!r}")
-        object.__setattr__(self, "ds_ft", _scalar("ds_ft", self.ds_ft, lo=0.0, lo_strict=True))
+        object.__setattr__(self, "ds_ft", _scalar("ds_ft", self.ds_ft, lo=0.0, lo_strict=True, allow_none=True))
         object.__setattr__(self, "max_bytes", int(_scalar("max_bytes", self.max_bytes, lo=0.0, lo_strict=True)))
         object.__setattr__(self, "min_convection_fps", _scalar(
             "min_convection_fps", self.min_convection_fps, lo=0.0, lo_strict=True))
@@ -558,10 +573,11 @@ class FormationTurbulence:
     wind of V_min). A point at r at time t samples the field at ``r - D(t)``, D the air
     mass's displacement since t[0]. Groups' fields are independent (their keys differ).
 
-    Each group's grid spacing is ``min(ds_ft, min(L)/MIN_CELLS_PER_SCALE, RESOLUTION_FACTOR
-    V/RESOLVED_HZ)``, V its slowest speed through the field; if the records would take more
-    than ``max_bytes``, every group's spacing doubles until they fit (a warning says so, with
-    the frequency the coarser grid resolves).
+    Each group's grid spacing is ``min(min(L)/MIN_CELLS_PER_SCALE, RESOLUTION_FACTOR
+    V/RESOLVED_HZ, ds_ft)``, V its slowest speed through the field (so a fast mover's grid is
+    coarser for the same frequency); if the records would take more than ``max_bytes``,
+    every group's spacing doubles until they fit (a warning says so, with the frequency the
+    coarser grid resolves).
 
     ``at(t_k, points)`` is the turbulence (N_k, P, 3) (ft/s, NED; zero at points in no
     group). ``groups`` lists per group the height, parameters, slowest speed, grid spacing
@@ -605,7 +621,8 @@ class FormationTurbulence:
             drift = cumulative_trapezoid(drift_v, t, axis=0, initial=0.0)
             speed = np.linalg.norm(V - drift_v, axis=1)
             slowest = float(speed.min())
-            ds = min(spec.ds_ft, min(par[3:]) / MIN_CELLS_PER_SCALE, RESOLUTION_FACTOR * slowest / RESOLVED_HZ)
+            ds = min(min(par[3:]) / MIN_CELLS_PER_SCALE, RESOLUTION_FACTOR * slowest / RESOLVED_HZ,
+                     math.inf if spec.ds_ft is None else spec.ds_ft)
             f = DrydenField(par[:3], par[3:], atmosphere.wind_from_rad, spec.seed, g.key, spec.lines, ds)
             built.append(_Group(g, height, par, drift, slowest, f))
         for a, b in spans:
