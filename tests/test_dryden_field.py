@@ -409,6 +409,7 @@ def test_formation_groups_heights_scales_and_convection():
         assert p.L_u == pytest.approx(h / q**1.2, rel=1e-12) and p.L_w == pytest.approx(h)
         assert p.sigma_w == pytest.approx(0.1 * 30 * KT) and p.sigma_u == pytest.approx(0.1 * 30 * KT / q**0.4)
         assert g["slowest_fps"] == pytest.approx(W20 * math.log(h / 2.0) / math.log(10.0), rel=1e-9)
+        assert g["grid_speed_fps"] == pytest.approx(g["slowest_fps"], rel=1e-9)  # a steady hover
     # the air mass moves toward -45 deg (from 135): after t the field has moved u(h) t that way
     xi = ft.field_positions(t, positions(t))
     u_load = W20 * math.log(25.0 / 2.0) / math.log(10.0)

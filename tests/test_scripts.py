@@ -36,6 +36,7 @@ def _run(args, tmp_path, timeout=600):
     ("load_aero_plot.py", ["load_coefficients.png"], "psi4"),
     ("rotor_fidelity.py", ["rotor_fidelity.json", "rotor_fidelity.md", "table4_options.png"], ""),
     ("modes_figure.py", ["modes_hover.json", "modes_hover.png"], ""),
+    ("turbulence_field.py", ["field.json", "field.png"], "| v_g |"),
 ])
 def test_figure_script_quick_mode(script, files, printed, tmp_path):
     out = tmp_path / "out"

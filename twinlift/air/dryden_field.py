@@ -70,6 +70,7 @@ __all__ = [
     "RESOLUTION_FACTOR",
     "MIN_CELLS_PER_SCALE",
     "RESOLVED_HZ",
+    "GRID_SPEED_PERCENTILE",
     "line_psd",
     "line_correlation",
     "LineFilter",
@@ -108,12 +109,18 @@ MIN_CELLS_PER_SCALE = 50.0
 #: (5 % at 0.089, 20 % at 0.226; docs/atmosphere.md section 7.3).
 RESOLUTION_FACTOR = 0.1394 / math.pi
 
-#: each group's grid resolves this frequency (Hz), 10 % loss, at its slowest speed through
-#: the field: ds <= RESOLUTION_FACTOR V_slowest / RESOLVED_HZ (0.47 ft at the rotors in a 10-kt
-#: wind, 0.15 ft at the 10-ft/s floor, 1.8 ft at 70 kt). ENGINEERING CHOICE: the rotors' spectra
+#: each group's grid resolves this frequency (Hz), 10 % loss, at its speed through the field
+#: (GRID_SPEED_PERCENTILE): ds <= RESOLUTION_FACTOR V / RESOLVED_HZ (0.47 ft at the rotors in a
+#: 10-kt wind, 0.15 ft at the 10-ft/s floor, 1.8 ft at 70 kt). ENGINEERING CHOICE: the rotors' spectra
 #: are checked up to 2 Hz, where the loss is then 5 %; above a few hertz a point-sampled gust
 #: overstates what a 54-ft rotor disc averages anyway.
 RESOLVED_HZ = 3.0
+
+#: the grid is made for the speed through the field a group exceeds 95 % of the mission's
+#: time, not for its slowest (ENGINEERING CHOICE: in hover_turbulence.yaml the load crosses its
+#: field at the 10-ft/s floor for its first 2 s, on the ground, and at 18.5 ft/s after; a grid
+#: for 10 ft/s would double its records for those seconds' resolution).
+GRID_SPEED_PERCENTILE = 5.0
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 _SEED_TAG = 0x7E1D  # keeps the field's streams apart from the 1-D record's
@@ -550,6 +557,7 @@ class _Group:
     parameters: atm.DrydenParameters
     drift: np.ndarray  # (N, 3) displacement of the air mass since t[0] (ft)
     slowest_fps: float  # the group's smallest speed through the field (ft/s)
+    grid_speed_fps: float  # the speed its grid is made for (GRID_SPEED_PERCENTILE)
     field: DrydenField = field(repr=False)
 
 
@@ -574,13 +582,13 @@ class FormationTurbulence:
     mass's displacement since t[0]. Groups' fields are independent (their keys differ).
 
     Each group's grid spacing is ``min(min(L)/MIN_CELLS_PER_SCALE, RESOLUTION_FACTOR
-    V/RESOLVED_HZ, ds_ft)``, V its slowest speed through the field (so a fast mover's grid is
-    coarser for the same frequency); if the records would take more than ``max_bytes``,
+    V/RESOLVED_HZ, ds_ft)``, V the speed through the field that the group exceeds 95 % of
+    the time (GRID_SPEED_PERCENTILE; a fast mover's grid is coarser for the same frequency); if the records would take more than ``max_bytes``,
     every group's spacing doubles until they fit (a warning says so, with the frequency the
     coarser grid resolves).
 
     ``at(t_k, points)`` is the turbulence (N_k, P, 3) (ft/s, NED; zero at points in no
-    group). ``groups`` lists per group the height, parameters, slowest speed, grid spacing
+    group). ``groups`` lists per group the height, parameters, speeds, grid spacing
     and memory; ``warnings`` the pre-flight notes (a grid coarsened to fit ``max_bytes``);
     ``scale`` the factor of that coarsening (1: none).
     """
@@ -621,10 +629,11 @@ class FormationTurbulence:
             drift = cumulative_trapezoid(drift_v, t, axis=0, initial=0.0)
             speed = np.linalg.norm(V - drift_v, axis=1)
             slowest = float(speed.min())
-            ds = min(min(par[3:]) / MIN_CELLS_PER_SCALE, RESOLUTION_FACTOR * slowest / RESOLVED_HZ,
+            grid_speed = float(np.percentile(speed, GRID_SPEED_PERCENTILE))
+            ds = min(min(par[3:]) / MIN_CELLS_PER_SCALE, RESOLUTION_FACTOR * grid_speed / RESOLVED_HZ,
                      math.inf if spec.ds_ft is None else spec.ds_ft)
             f = DrydenField(par[:3], par[3:], atmosphere.wind_from_rad, spec.seed, g.key, spec.lines, ds)
-            built.append(_Group(g, height, par, drift, slowest, f))
+            built.append(_Group(g, height, par, drift, slowest, grid_speed, f))
         for a, b in spans:
             p = positions(t[a:b])
             for G in built:
@@ -633,14 +642,14 @@ class FormationTurbulence:
         while sum(16 * G.field.samples(scale * G.field.ds) for G in built) > spec.max_bytes:
             scale *= 2.0
         if scale != 1.0:
-            was = min(RESOLUTION_FACTOR * G.slowest_fps / G.field.ds for G in built)
+            was = min(RESOLUTION_FACTOR * G.grid_speed_fps / G.field.ds for G in built)
             for G in built:
                 G.field.set_spacing(scale * G.field.ds)
-            res = min(RESOLUTION_FACTOR * G.slowest_fps / G.field.ds for G in built)
+            res = min(RESOLUTION_FACTOR * G.grid_speed_fps / G.field.ds for G in built)
             self.warnings.append(
                 f"the turbulence field's records would take more than {spec.max_bytes / 2**20:.0f} MiB: their "
                 f"grid is {scale:g} times coarser ({', '.join(f'{G.field.ds:g}' for G in built)} ft), which "
-                f"resolves the gusts to {res:.1f} Hz at the slowest body (10 % loss; {was:.1f} Hz on the finer grid)")
+                f"resolves the gusts to {res:.1f} Hz at the slowest group (10 % loss; {was:.1f} Hz on the finer grid)")
         for G in built:
             G.field.build()
         self._groups = built
@@ -648,10 +657,11 @@ class FormationTurbulence:
 
     @property
     def groups(self) -> list[dict]:
-        """Per group: name, height_ft, parameters, slowest_fps, ds_ft, resolved_hz, nbytes."""
+        """Per group: name, height_ft, parameters, slowest_fps, grid_speed_fps, ds_ft,
+        resolved_hz (10 % loss at the grid speed), nbytes."""
         return [dict(name=G.spec.name, height_ft=G.height_ft, parameters=G.parameters,
-                     slowest_fps=G.slowest_fps, ds_ft=G.field.ds,
-                     resolved_hz=RESOLUTION_FACTOR * G.slowest_fps / G.field.ds, nbytes=G.field.nbytes)
+                     slowest_fps=G.slowest_fps, grid_speed_fps=G.grid_speed_fps, ds_ft=G.field.ds,
+                     resolved_hz=RESOLUTION_FACTOR * G.grid_speed_fps / G.field.ds, nbytes=G.field.nbytes)
                 for G in self._groups]
 
     @property

@@ -6,9 +6,10 @@ of each helicopter, the bar and the load c.g.s) where the trim puts it, carried 
 commanded path (the commanded displacement of xbar, ybar and the load height, plus the
 trim's steady velocity). The air is sampled there, not at the bodies' actual positions:
 these differ by the tracking errors and the load's swing (a few feet in the paper's
-mission), small next to the scales of the wind field (gust build-up lengths of hundreds of
-feet, Dryden scale lengths of 25-1000 ft), so the air of a whole mission is computed
-before it flies and the compiled step takes it as an input (a new wind or seed never
+mission, small next to the wind field's gust build-up lengths of hundreds of feet and
+Dryden scale lengths of 25-1000 ft; in moderate turbulence the formation drifts 25 ft RMS
+from its commanded point: docs/atmosphere.md section 7.5), so the air of a whole mission is
+computed before it flies and the compiled step takes it as an input (a new wind or seed never
 recompiles). The reference point of the gust fronts (and of the 1-D turbulence record of
 model dryden_line) is the load.
 
@@ -95,8 +96,9 @@ def field_groups():
 
 def reference_height(cfg: config.MissionFile) -> float:
     """Height (ft) at which the 1-D turbulence record's intensities and scales are taken
-    (model dryden_line): the main rotors' at the trim (an engineering choice: the helicopters' rotors meet most of the
-    air's forces), clamped to the low-altitude range 10-1000 ft."""
+    (model dryden_line): the main rotors' at the trim (an engineering choice: the
+    helicopters' rotors meet most of the air's forces), clamped to the low-altitude range
+    10-1000 ft."""
     from ..model import geometry
     x = geometry.hover_state(config.merged_parameters(cfg), load_position=(0.0, 0.0, -cfg.trim.load_height_ft),
                                   psi_bar=cfg.trim.bar_heading_deg * DEG)
@@ -157,6 +159,7 @@ class Provider:
         self.knows = cfg.atmosphere.controller_knows
         self.n = setup.n_steps
         self.warnings: list[str] = []  # pre-flight notes (mission.preflight_warnings)
+        self.field = None  # model dryden's FormationTurbulence
         if self.calm:
             return
         from . import atmosphere as atm
@@ -170,7 +173,6 @@ class Provider:
         ref = self._displacement(t_all) + self.p0[-1]
         reach = float(np.abs(self.p0[:, :2] - self.p0[-1, :2]).max()) * math.sqrt(2.0) + 50.0
         self.mass = atm.AirMass(t_all, ref, self.spec, reach_ft=reach)
-        self.field = None
         fs = field_spec(cfg)
         if fs is not None:
             from . import dryden_field as dfield
