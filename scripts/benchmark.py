@@ -18,6 +18,11 @@
   recipe   the compile flags: -O1 (the default) against -O3, compile time and flight
   campaign samples per minute of the paper's mission on the embedded Dask cluster, 1 and 2
            workers, against the ideal (cores / single-flight time)
+  plants   the dynamic rotor and the Table 4 set against the paper's plant, interleaved
+  turbulence  examples/hover_turbulence.yaml with the turbulence field (model dryden), the
+           1-D record (dryden_line) and none (the mean wind alone): building the air, reading
+           it, the flights interleaved; and (not --quick) the field of a 3,000-s hover and of
+           a 3,000-s flight at 60 kt: memory, grid, time to build and to read
 --quick flies 10 s instead of 112 s, repeats twice, and skips cold, recipe and campaign.
 
 Methodology: the machine is shared and noisy, so every figure is the best of N runs
@@ -311,8 +316,74 @@ def section_plants(args, R):
     R["plants"] = {k: best(v) for k, v in times.items()}
 
 
+def turbulence_variants() -> dict:
+    """--set items of examples/hover_turbulence.yaml: the field (its own model), the 1-D
+    record, and no turbulence (the mean wind alone)."""
+    return {"field (model dryden)": [], "1-D record (model dryden_line)": ["atmosphere.turbulence.model=dryden_line"],
+            "no turbulence (mean wind only)": ["atmosphere.turbulence=null"]}
+
+
+def section_turbulence(args, R):
+    end = 10 if args.quick else 120
+    ex = ROOT / "examples" / "hover_turbulence.yaml"
+    print(f"\n8. Turbulence (issue 30): {ex.name}, {end} s; the air provider built and read, flights interleaved")
+    import numpy as np
+
+    import twinlift as tl
+    from twinlift.air import points
+    from twinlift.flight import fly as flying
+    setups = {k: tl.Mission.from_yaml(ex, [f"mission.end_time_s={end}", "output.figures=false", *sets]).prepare()
+              for k, sets in turbulence_variants().items()}
+    build, read, fly = ({k: [] for k in setups} for _ in range(3))
+    for _ in range(args.repeat):
+        for k, setup in setups.items():
+            t0 = time.perf_counter()
+            prov = points.Provider(setup)
+            t1 = time.perf_counter()
+            t = np.arange(setup.n_steps + 1) * setup.dt
+            for j in range(0, t.size, 400):
+                prov(t[j:j + 400])
+            t2 = time.perf_counter()
+            build[k].append(t1 - t0)
+            read[k].append(t2 - t1)
+            fly[k].append(flying.fly(setup).wall_seconds)
+    base = next(reversed(setups))
+    out = {}
+    for k, setup in setups.items():
+        f = getattr(setup.air, "field", None)
+        mem = f"; records {f.nbytes / 1e6:.1f} MB" if f is not None else ""
+        line(f"air, {k}: build / read every chunk", f"{s(best(build[k]))} / {s(best(read[k]))}", mem.lstrip("; "))
+        line(f"flight, {k}", s(best(fly[k])), f"{best(fly[k]) / best(fly[base]):.2f} x without turbulence; "
+             f"build + flight {(best(build[k]) + best(fly[k])) / best(fly[base]):.2f} x")
+        out[k] = {"build_s": best(build[k]), "read_s": best(read[k]), "flight_s": best(fly[k]),
+                  "bytes": f.nbytes if f is not None else 0}
+    R["turbulence"] = out
+    if args.quick:
+        return
+    for label, sets in (("3,000-s hover (10-kt wind)", ["mission.end_time_s=3000"]),
+                        ("3,000 s at 60 kt (10-kt headwind)", ["mission.end_time_s=3000", "trim.airspeed_kt=60"])):
+        m = tl.Mission.from_yaml(ex, ["output.figures=false", *sets])
+        t0 = time.perf_counter()
+        setup = m.prepare()
+        t1 = time.perf_counter()
+        prov = setup.air
+        t = np.arange(setup.n_steps + 1) * setup.dt
+        for j in range(0, t.size, 400):
+            prov(t[j:j + 400])
+        t2 = time.perf_counter()
+        f = prov.field
+        grids = ", ".join(f"{g['name']} {g['ds_ft']:.2g} ft" for g in f.groups)
+        line(f"{label}: field records", f"{f.nbytes / 1e6:.0f} MB", f"grid {grids}"
+             + (f"; coarsened x{f.scale:g}" if f.scale != 1 else ""))
+        line(f"{label}: prepare (trim + the field) / read every chunk", f"{s(t1 - t0)} / {s(t2 - t1)}",
+             f"{setup.n_steps:,} steps")
+        R["turbulence"][label] = {"bytes": f.nbytes, "prepare_s": t1 - t0, "read_s": t2 - t1, "scale": f.scale,
+                                  "warnings": setup.warnings[-1:] if f.warnings else []}
+
+
 SECTIONS = {"paper": section_paper, "e2e": section_e2e, "cold": section_cold, "numbers": section_numbers,
-            "recipe": section_recipe, "campaign": section_campaign, "plants": section_plants}
+            "recipe": section_recipe, "campaign": section_campaign, "plants": section_plants,
+            "turbulence": section_turbulence}
 QUICK_SKIP = {"cold", "recipe", "campaign"}
 
 
