@@ -446,7 +446,7 @@ def test_a_long_mission_coarsens_the_grid_with_a_warning():
     coarse = dfield.FormationTurbulence(t, positions, g, dfield.FieldSpec(sigma_fps=sig, L_ft=L, max_bytes=small),
                                         atmo)
     assert coarse.scale == 4 and coarse.groups[0]["ds_ft"] == 4 * ds and coarse.nbytes <= small
-    assert len(coarse.warnings) == 1 and f"4 times coarser ({4 * ds:g} ft)" in coarse.warnings[0]
+    assert len(coarse.warnings) == 1 and f"4 times coarser ({4 * ds:.2g} ft)" in coarse.warnings[0]
     # the coarser grid resolves a quarter of the frequency (the warning's figure)
     assert coarse.groups[0]["resolved_hz"] == pytest.approx(fine.groups[0]["resolved_hz"] / 4)
     # a small scale length refines the grid: 50 cells per L

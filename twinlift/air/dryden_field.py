@@ -1,6 +1,6 @@
 """Dryden turbulence as a frozen 3-D field that each body samples at its own position.
 
-Pure numpy/scipy (and ``twinlift.atmosphere``); no other part of the package is imported.
+Pure numpy/scipy (and ``twinlift.air.atmosphere``); no other part of the package is imported.
 Formulas, sources, verification and cost are in ``docs/atmosphere.md`` section 7.
 
 The model
@@ -46,7 +46,7 @@ wind) at the ~1-ft spacing a 2-Hz gust at 17 ft/s needs, and several scale lengt
 (L_u = 650 ft at the rotors), holds 10^7-10^8 cells per component; a sum of random Fourier
 modes needs ~10^3 modes per component for a smooth spectrum at one body and costs a cosine
 per mode, point and step (~10^10 for a 3,000-s mission). Turning bands cost per point and
-step one projection and two reads per line (64 lines here) and store one 1-D record per
+step one projection and two reads per line (64 lines by default) and store one 1-D record per
 line: memory grows with the length of the path, time with the points times the steps.
 """
 
@@ -648,7 +648,7 @@ class FormationTurbulence:
             res = min(RESOLUTION_FACTOR * G.grid_speed_fps / G.field.ds for G in built)
             self.warnings.append(
                 f"the turbulence field's records would take more than {spec.max_bytes / 2**20:.0f} MiB: their "
-                f"grid is {scale:g} times coarser ({', '.join(f'{G.field.ds:g}' for G in built)} ft), which "
+                f"grid is {scale:g} times coarser ({', '.join(f'{G.field.ds:.2g}' for G in built)} ft), which "
                 f"resolves the gusts to {res:.1f} Hz at the slowest group (10 % loss; {was:.1f} Hz on the finer grid)")
         for G in built:
             G.field.build()

@@ -7,8 +7,8 @@ commanded path (the commanded displacement of xbar, ybar and the load height, pl
 trim's steady velocity). The air is sampled there, not at the bodies' actual positions:
 these differ by the tracking errors and the load's swing (a few feet in the paper's
 mission, small next to the wind field's gust build-up lengths of hundreds of feet and
-Dryden scale lengths of 25-1000 ft; in moderate turbulence the formation drifts 25 ft RMS
-from its commanded point: docs/atmosphere.md section 7.5), so the air of a whole mission is
+Dryden scale lengths of 25-1000 ft; in moderate turbulence the formation drifts about 30 ft
+RMS from its commanded point: docs/atmosphere.md section 7.5), so the air of a whole mission is
 computed before it flies and the compiled step takes it as an input (a new wind or seed never
 recompiles). The reference point of the gust fronts (and of the 1-D turbulence record of
 model dryden_line) is the load.
