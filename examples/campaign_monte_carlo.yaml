@@ -6,8 +6,10 @@
 #   twinlift-campaign examples/campaign_monte_carlo.yaml --out results/campaign_monte_carlo
 #
 # 200 samples, Latin hypercube (every name covers its range evenly). Cost: each sample is one
-# trim in its steady wind (0.3-0.4 s), the turbulence of its seed and at most 112 s of flight
-# (0.4 s); about 0.9 s a sample, 1.5-2 min on 2 cores with a warm compile cache. Figures:
+# trim in its steady wind (0.3-0.4 s), the turbulence field of its seed (about the flight's
+# own cost: docs/atmosphere.md section 7.4) and at most 112 s of flight (0.4 s); about 1.3 s a
+# sample, 2-3 min on 2 cores with a warm compile cache (estimated from the parts; with the
+# earlier 1-D record, model dryden_line, 0.9 s and 1.5-2 min were measured). Figures:
 # fig_histograms.png, fig_vs_<name>.png for every drawn name (the policy as two categories).
 mission: paper_mission.yaml
 samples: 200

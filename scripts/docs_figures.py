@@ -199,7 +199,7 @@ def stops_block(runs) -> tuple[str, dict]:
     return ("\n".join(lines) + "\n") if lines else "- (every mission completes)\n", nums
 
 
-#: the disturbed examples of docs/atmosphere.md section 9: (run, label)
+#: the disturbed examples of docs/atmosphere.md section 10: (run, label)
 WEATHER = (("paper", "still air: the paper's mission"), ("crosswind", "the paper's mission in a 15-kt crosswind"),
            ("turbulence", "hover, 10-kt wind, moderate Dryden turbulence"),
            ("gust", "hover, 15-ft/s 1-cosine side gust"))
