@@ -23,6 +23,8 @@
            1-D record (dryden_line) and none (the mean wind alone): building the air, reading
            it, the flights interleaved; and (not --quick) the field of a 3,000-s hover and of
            a 3,000-s flight at 60 kt: memory, grid, time to build and to read
+  controllers  the laws of issue 28 (twinlift.control.interface) against the paper's, per
+           step: the paper's law written as a custom law, examples/custom_law.py, kind lqr
 --quick flies 10 s instead of 112 s, repeats twice, and skips cold, recipe and campaign.
 
 Methodology: the machine is shared and noisy, so every figure is the best of N runs
@@ -381,9 +383,36 @@ def section_turbulence(args, R):
                                   "warnings": setup.warnings[-1:] if f.warnings else []}
 
 
+def section_controllers(args, R):
+    end = 10 if args.quick else 112
+    print(f"\n9. Controllers (issue 28): {end} s of the paper's mission, flights interleaved in one process")
+    import twinlift as tl
+    from twinlift.control.interface import Controller
+    from twinlift.flight import fly
+    sys.path.insert(0, str(ROOT / "examples"))
+    import custom_law
+    sys.path.insert(0, str(ROOT / "tests"))
+    import paper_law
+    m = tl.Mission.from_yaml(MISSION, shortened(end))
+    setups = {"the paper's (kind paper)": m.prepare(),
+              "the paper's law written as a custom law (tests/paper_law.py)":
+                  m.with_controller(Controller(paper_law.build)).prepare(),
+              "custom (examples/custom_law.py)": m.with_controller(Controller(custom_law.build)).prepare(),
+              "lqr": m.with_controller("lqr").prepare()}
+    times = {k: [] for k in setups}
+    for _ in range(args.repeat):
+        for k, setup in setups.items():
+            times[k].append(fly.fly(setup).wall_seconds)
+    base = best(times[next(iter(setups))])
+    n = setups[next(iter(setups))].n_steps
+    for k, v in times.items():
+        line(f"flight, {k}", s(best(v)), f"{best(v) / base:.2f} x the paper's, {1e6 * best(v) / n:.0f} us/step")
+    R["controllers"] = {k: best(v) for k, v in times.items()}
+
+
 SECTIONS = {"paper": section_paper, "e2e": section_e2e, "cold": section_cold, "numbers": section_numbers,
             "recipe": section_recipe, "campaign": section_campaign, "plants": section_plants,
-            "turbulence": section_turbulence}
+            "turbulence": section_turbulence, "controllers": section_controllers}
 QUICK_SKIP = {"cold", "recipe", "campaign"}
 
 

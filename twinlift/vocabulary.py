@@ -21,6 +21,8 @@ words (tests/test_structure.py checks both).
    ControllerRotor CONTROLLER_ROTORS mission.controller_rotor quasi_steady, frozen (the law's S)
    Outputs        OUTPUT_SETS       (none: Python only)      paper (Eq. 50), attachment (the trim's
                                                              hold loop: attachment points for c.g.s)
+   ControllerKind CONTROLLER_KINDS  mission.controller.kind  paper (Eqs. 50-58), lqr, custom
+                                                             (twinlift.control.interface)
    ============== ================= ======================== =====================================
 
    ``CABLES`` is also what ``make generate`` derives (modeling/statespace.py ``CABLE_MODELS``,
@@ -52,6 +54,7 @@ Integrator = Literal["paper", "rk4"]
 PlantFlapping = Literal["lagged", "physical"]
 ControllerRotor = Literal["quasi_steady", "frozen"]
 Outputs = Literal["paper", "attachment"]
+ControllerKind = Literal["paper", "lqr", "custom"]
 
 CABLES: tuple = get_args(Cables)
 ROTOR_MODELS: tuple = get_args(RotorModel)
@@ -59,6 +62,7 @@ INTEGRATORS: tuple = get_args(Integrator)
 PLANT_FLAPPING: tuple = get_args(PlantFlapping)
 CONTROLLER_ROTORS: tuple = get_args(ControllerRotor)
 OUTPUT_SETS: tuple = get_args(Outputs)
+CONTROLLER_KINDS: tuple = get_args(ControllerKind)
 
 
 def words(values: tuple) -> str:

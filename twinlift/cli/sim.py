@@ -75,7 +75,10 @@ def _run(args) -> int:
                 if not args.quiet:
                     common._say(f"twinlift-sim: {args.mission}: trimmed ({tr.method}, residual {tr.residual:.1e}); "
                                 f"flying {mission.config.mission.end_time_s:g} s at dt = {setup.dt:g} s "
-                                f"({mission.config.mission.integrator}, {mission.config.system.cables} cables)")
+                                f"({mission.config.mission.integrator}, {mission.config.system.cables} cables"
+                                + ("" if setup.structure.controller is None
+                                   else f", controller {setup.structure.controller.kind}: "
+                                        f"{setup.structure.controller.origin}") + ")")
                 sinks, written = [], []
                 loading.join()  # before the CSV writer's fork
                 if "csv" in o.formats:

@@ -32,7 +32,7 @@ from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, field_va
 from .. import signals, vocabulary
 from ..errors import suggest
 from ..io import tables
-from ..vocabulary import Cables, ControllerRotor, Integrator, PlantFlapping, RotorModel
+from ..vocabulary import Cables, ControllerKind, ControllerRotor, Integrator, PlantFlapping, RotorModel
 from .messages import At
 from .yamlio import show
 
@@ -453,6 +453,36 @@ class Gains(_Strict):
         return v
 
 
+#: a custom law's reference: ``file.py:function`` (relative to the mission file) or
+#: ``package.module:function``
+LAW_PATTERN = r"^(?:[^:]+\.py|[A-Za-z_][\w.]*):[A-Za-z_]\w*$"
+
+
+class Controller(_Strict):
+    """`mission.controller`: which law flies the mission (twinlift.control.interface).
+
+    kind: paper (Eqs. 50-58 with mission.gains), lqr (twinlift.control.lqr, designed about
+    the mission's trim) or custom (law: a user's CasADi law). parameters: the law's own
+    numbers by name (inputs of the compiled step: a change recompiles nothing); their
+    names are checked against the law's when the mission is prepared."""
+
+    kind: ControllerKind = "paper"
+    law: Optional[str] = Field(None, max_length=MAX_STRING, pattern=LAW_PATTERN)
+    parameters: dict[str, Number] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _law(self):
+        if self.kind == "custom" and self.law is None:
+            raise At(("law",), "expected the custom law as 'file.py:function' (relative to the mission file) "
+                               "or 'package.module:function' with kind: custom, got nothing")
+        if self.kind != "custom" and self.law is not None:
+            raise At(("law",), f"expected no law with kind: {self.kind} (a law is kind: custom's), got {self.law!r}")
+        if self.kind == "paper" and self.parameters:
+            raise At(("parameters",), "expected no parameters with kind: paper (its gains are mission.gains), "
+                                      f"got {', '.join(self.parameters)}")
+        return self
+
+
 class Failure(_Strict):
     """Bounds of the run-time checks (a run stops with exit status 4 past them)."""
 
@@ -483,6 +513,7 @@ class FlightPlan(_Strict):
     integrator: Integrator = "paper"
     plant_flapping: PlantFlapping = "lagged"
     controller_rotor: ControllerRotor = "quasi_steady"
+    controller: Controller = Field(default_factory=Controller)
     gains: Gains = Field(default_factory=Gains)
     # parameters the controller's model assumes where they differ from the plant's
     # (model-uncertainty studies; e.g. {m4: 808} for a load 10 % heavier than modelled)

@@ -55,6 +55,7 @@ class Mission:
         self.source = str(source)
         self._document = document if document is not None else cfg.model_dump(mode="json")
         self._trim = None
+        self._controller = _FROM_FILE    # with_controller's, else mission.controller's
 
     # ------------------------------------------------------------ construction
     @classmethod
@@ -95,7 +96,29 @@ class Mission:
         """A new, validated mission with overrides ({name: value} or ["name=value"]) applied;
         an error names an override as this call (``with_overrides({'m4': -1})``), or as
         `given` says (config.CLI: ``--set m4=-1``)."""
-        return self._from_document(self._document, self.source, overrides, given or config.Given("with_overrides({})"))
+        m = self._from_document(self._document, self.source, overrides, given or config.Given("with_overrides({})"))
+        if self._controller is not _FROM_FILE and self._given_controller:
+            m._controller, m._given_controller = self._controller, True
+        return m
+
+    _given_controller = False
+
+    def with_controller(self, controller) -> "Mission":
+        """The same mission flown by another law: a twinlift.control.interface.Controller (a
+        custom law: ``Controller(build, parameters={...})``), "lqr" or "paper"
+        (docs/controllers.md). The mission file's mission.controller is then ignored."""
+        m = Mission(self.config, self.source, self._document)
+        m._controller, m._given_controller = _resolve_controller(controller, self), True
+        return m
+
+    @property
+    def controller(self):
+        """The law that flies the mission: None for the paper's (mission.controller.kind paper),
+        else a twinlift.control.interface.Controller (with_controller's, or the file's:
+        kind lqr, or custom with its law loaded from mission.controller.law)."""
+        if self._controller is _FROM_FILE:
+            self._controller = _file_controller(self)
+        return self._controller
 
     def to_dict(self) -> dict:
         """The resolved mission (every key, defaults filled in), in the file's units."""
@@ -115,7 +138,8 @@ class Mission:
         mission.plant_flapping, mission.controller_rotor. The other data are run-time inputs."""
         s, m = self.config.system, self.config.mission
         return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model), integrator=m.integrator,
-                         plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor)
+                         plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor,
+                         controller=self.controller)
 
     @property
     def parameters(self) -> dict:
@@ -207,6 +231,7 @@ class Mission:
         m = c.mission
         done = []
         structure = self.structure
+        ctl = structure.controller
         stepper = simulate.Stepper(structure, jit=jit, tiered=tiered,
                                    meanwhile=lambda: done.append(self.trim()))  # while the step compiles
         tr, trim_seconds = done[0], stepper.meanwhile_seconds
@@ -215,7 +240,8 @@ class Mission:
         setup = Setup(mission=self, structure=structure, trim=tr, stepper=stepper, gains=named_gains(c),
                       plant_parameters=mb_params.vector(self.parameters, c.system.cables),
                       controller_parameters=mb_params.vector(self.controller_parameters, c.system.cables),
-                      plant_aero=a, controller_aero=a, rho=self.rho, control_vector=self.control_vector(tr),
+                      plant_aero=a, controller_aero=a, rho=self.rho,
+                      control_vector=self.control_vector(tr) if ctl is None else self._law_vector(ctl, tr),
                       dt=m.time_step_s, segments=self.segments(), n_steps=m.n_steps(), y_trim=y_trim,
                       limits=self.limits, trim_seconds=trim_seconds, prepare_seconds=time.perf_counter() - t0)
         setup.commands = commands.Commands(setup.segments, y_trim, tr.velocity, c.mission.heading, setup.dt)
@@ -225,15 +251,29 @@ class Mission:
             notices.notice(f"twinlift: warning: {self.source}: {w}")
         return setup
 
-    def run(self, progress=False, stop=None, sinks=(), path: str = "fused", setup: "Setup | None" = None):
+    def _law_vector(self, ctl, tr) -> np.ndarray:
+        """The control vector of a law other than the paper's (interface.Controller.vector),
+        an LQR designed about the trim first (twinlift.control.lqr)."""
+        if ctl.kind == "lqr":
+            from ..control import lqr
+            ctl = lqr.designed(ctl, self, tr)
+        return ctl.vector(self.control_vector(tr), tr.x, self.config.mission.time_step_s)
+
+    def run(self, progress=False, stop=None, sinks=(), path: str = "fused", setup: "Setup | None" = None,
+            controller=None):
         """Trim, compile (cached) and fly the mission; returns a :class:`twinlift.Run`.
 
         progress: False, True (a bar on stderr) or a callable progress(t, t_end); stop: a
         callable returning a reason string to stop between chunks (interrupts); sinks:
         objects with write(rows) that receive the series as it is flown (e.g. a CSV
         writer). A run that stops early returns a Run with complete False and its failure
-        (Run.raise_for_failure() raises it); the trim's failure raises TrimError."""
+        (Run.raise_for_failure() raises it); the trim's failure raises TrimError.
+        controller: fly this law instead of the mission's (as :meth:`with_controller`)."""
         from .run import Run
+        if controller is not None:
+            if setup is not None:
+                raise ConfigError("Mission.run: give a controller or a prepared setup, not both")
+            return self.with_controller(controller).run(progress, stop, sinks, path)
         t0 = time.perf_counter()
         setup = self.prepare() if setup is None else setup
         if progress is True:
@@ -289,7 +329,46 @@ class Setup:
     def constants(self) -> np.ndarray:
         """The step's run constants packed by name (simulate.RUN_CONSTANTS) from the fields
         of the same names."""
-        return simulate.RUN_CONSTANTS.pack(**{n: getattr(self, n) for n in simulate.RUN_CONSTANTS.block_names})
+        layout = simulate.run_constants(self.structure)
+        return layout.pack(**{n: getattr(self, n) for n in layout.block_names})
+
+
+_FROM_FILE = object()
+
+
+def _resolve_controller(controller, mission):
+    """None (the paper's) or an interface.Controller from what with_controller was given."""
+    from ..control import interface
+    if controller is None or controller == "paper":
+        return None
+    if controller == "lqr":
+        from ..control import lqr
+        return lqr.controller()
+    if isinstance(controller, interface.Controller):
+        return controller
+    raise ConfigError(f"{mission.source}: with_controller: expected a twinlift.control.interface.Controller, "
+                      f"'lqr' or 'paper', got {controller!r}")
+
+
+def _file_controller(mission):
+    """The controller of mission.controller (None for kind paper)."""
+    from pathlib import Path
+    from ..control import interface
+    c = mission.config.mission.controller
+    try:
+        if c.kind == "paper":
+            return None
+        if c.kind == "lqr":
+            from ..control import lqr
+            return lqr.controller(c.parameters)
+        base = Path(mission.source).parent if not mission.source.startswith("<") else Path.cwd()
+        law, path = interface.load_law(c.law, base)
+        return interface.Controller(law, kind="custom", parameters=c.parameters, origin=c.law,
+                                    source=path.read_bytes() if path.is_file() else None)
+    except ConfigError as exc:
+        if not str(exc).startswith(mission.source):
+            raise ConfigError(f"{mission.source}: {exc}") from None
+        raise
 
 
 def preflight_warnings(setup) -> list[str]:

@@ -77,9 +77,40 @@ STEP_SIZES = {"s": NS, "cmd": NCMD, "air": signals.AIR.size,
               **{n: RUN_CONSTANTS.block_size(n) for n in RUN_CONSTANTS.block_names}}
 
 
-def _step_symbols(kind) -> dict:
+def carried_layout(structure: Structure) -> signals.Layout:
+    """The carried state s of a structure's step: signals.CARRIED, then the states of its
+    controller's law, if it has any (twinlift.control.interface)."""
+    ctl = structure.controller
+    if ctl is None or ctl.n_states == 0:
+        return signals.CARRIED
+    return signals.Layout([*((n, signals.CARRIED.block_size(n)) for n in signals.CARRIED.block_names),
+                           ("controller_states", tuple(ctl.layout()[1].names))])
+
+
+def run_constants(structure: Structure) -> signals.Layout:
+    """The run constants of a structure's step: RUN_CONSTANTS, whose control_vector is, for a
+    law other than the paper's, the paper's (signals.CTRL) then the law's
+    (interface.EXTRA_BLOCKS and its parameters)."""
+    ctl = structure.controller
+    if ctl is None:
+        return RUN_CONSTANTS
+    from ..control import interface
+    n = NCTRL + interface.NEXTRA + ctl.n_parameters
+    return signals.Layout([(b, n if b == "control_vector" else RUN_CONSTANTS.block_size(b))
+                           for b in RUN_CONSTANTS.block_names])
+
+
+def _step_sizes(structure: Structure | None) -> dict:
+    if structure is None or structure.controller is None:
+        return STEP_SIZES
+    rc = run_constants(structure)
+    return {**STEP_SIZES, "s": carried_layout(structure).size, "control_vector": rc.block_size("control_vector")}
+
+
+def _step_symbols(kind, structure: Structure | None = None) -> dict:
     """{name: symbol} of the step's inputs (kind ca.SX or ca.MX)."""
-    return {n: kind.sym(n, STEP_SIZES[n]) for n in STEP_INPUTS}
+    sizes = _step_sizes(structure)
+    return {n: kind.sym(n, sizes[n]) for n in STEP_INPUTS}
 
 
 def carried_state(structure: Structure, x, u, a, rho, air_plant=None) -> np.ndarray:
@@ -92,7 +123,10 @@ def carried_state(structure: Structure, x, u, a, rho, air_plant=None) -> np.ndar
     if structure.plant.dynamic:
         air = system.still_air() if air_plant is None else np.asarray(air_plant, float)
         r = np.array(system.functions(structure.plant)["rotor_rest"](x, u, a, rho, air)).ravel()
-    return np.r_[np.asarray(x, float), np.asarray(u, float), np.zeros(signals.NY), r]
+    s = np.r_[np.asarray(x, float), np.asarray(u, float), np.zeros(signals.NY), r]
+    if carried_layout(structure) is not signals.CARRIED:  # the law's own states, at their initial values
+        s = np.r_[s, structure.controller.initial_states()]
+    return s
 
 
 def split_outputs(out: np.ndarray) -> dict:
@@ -129,8 +163,10 @@ def control_law(structure: Structure = Structure(), name: str = "control_law") -
     not the uniform inflow a mission's data may say: otherwise the controller would not hold
     the plant's own trim in forward flight.
     """
-    law_plant = dataclasses.replace(structure.plant, cables="inelastic")
-    f = system.functions(law_plant)
+    if structure.controller is not None:
+        from ..control import interface
+        return interface.law_function(structure, design_terms(structure), name)
+    terms = design_terms(structure)
     x = ca.SX.sym("x", signals.NX)
     u_prev = ca.SX.sym("u_prev", signals.NU)
     xi = ca.SX.sym("xi", signals.NY)
@@ -141,17 +177,8 @@ def control_law(structure: Structure = Structure(), name: str = "control_law") -
     rho = ca.SX.sym("rho")
     c = ca.SX.sym("c", NCTRL)
     k = signals.CTRL.unpack(c)
-    if structure.controller_rotor == "frozen":
-        z = f["rotor_state"](x, u_prev, ac, rho, air_c)
-        M, r0, S = f["affine"](x, z, pc, ac, rho, air_c)
-    else:
-        M, r0, S = f["affine_qs"](x, u_prev, pc, ac, rho, air_c)
-    L, _ = uh60.mixing(system.aero_tables(system.fold_options(law_plant, ac))[0])
-    R = system.body_rotations(x[:signals.NX1])
-    u_in, dd = sas.u_in(x, R[0], R[1], k["sas_trim"], k["u_trim"], L, k["sas_gains"], k["sas_authority"])
-    r_tilde = r0 + ca.mtimes(S, u_in)
-    y_out = None if structure.outputs == "paper" else feedback.hold_outputs(x[:signals.NX1], pc)
-    y, ydot, D, fstar = feedback.feedback_terms(x, M, r_tilde, S, y_out)
+    t = terms(x, u_prev, air_c, pc, ac, rho, k)
+    u_in, dd, y, ydot, D, fstar = (t[n] for n in ("u_in", "d_delta", "y", "ydot", "D", "fstar"))
     cm = signals.COMMAND.unpack(cmd)
     v = feedback.outer_loop(y, ydot, xi, cm["yc"], cm["ycd"], cm["ycdd"], k["K_P"], k["K_D"], k["K_I"],
                               k["swing"], x[signals.X1.index("psi3")])
@@ -164,6 +191,31 @@ def control_law(structure: Structure = Structure(), name: str = "control_law") -
                        ["x", "u_prev", "xi", "cmd", "air_c", "controller_parameters", "controller_aero", "rho",
                         "control_vector"],
                        ["u", "u_in", "u_out", "d_delta", "y", "ydot", "v", "fstar", "D", "sat"])
+
+
+def design_terms(structure: Structure):
+    """The design model's terms at a state, shared by every law: a function (x, u_prev, air_c,
+    controller_parameters, controller_aero, rho, k = signals.CTRL unpacked) -> {u_in,
+    d_delta (the SAS, Eqs. 43-45), y, ydot (Eqs. 50-51), D, fstar (Eq. 56)} (SX), for the
+    structure's controller_rotor, outputs, and the plant's rotor model and options
+    (:func:`control_law`)."""
+    law_plant = dataclasses.replace(structure.plant, cables="inelastic")
+    f = system.functions(law_plant)
+
+    def terms(x, u_prev, air_c, pc, ac, rho, k):
+        if structure.controller_rotor == "frozen":
+            z = f["rotor_state"](x, u_prev, ac, rho, air_c)
+            M, r0, S = f["affine"](x, z, pc, ac, rho, air_c)
+        else:
+            M, r0, S = f["affine_qs"](x, u_prev, pc, ac, rho, air_c)
+        L, _ = uh60.mixing(system.aero_tables(system.fold_options(law_plant, ac))[0])
+        R = system.body_rotations(x[:signals.NX1])
+        u_in, dd = sas.u_in(x, R[0], R[1], k["sas_trim"], k["u_trim"], L, k["sas_gains"], k["sas_authority"])
+        r_tilde = r0 + ca.mtimes(S, u_in)
+        y_out = None if structure.outputs == "paper" else feedback.hold_outputs(x[:signals.NX1], pc)
+        y, ydot, D, fstar = feedback.feedback_terms(x, M, r_tilde, S, y_out)
+        return {"u_in": u_in, "d_delta": dd, "y": y, "ydot": ydot, "D": D, "fstar": fstar}
+    return terms
 
 
 def _plant_symbols():
@@ -305,11 +357,14 @@ def plant_step(first_f, rest_f, dynamic: bool, x, u, u_prev, air, p, a, rho, dt,
     return xn, r, drift, tuple(first)
 
 
-def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False) -> ca.Function:
+def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False,
+          structure: Structure | None = None) -> ca.Function:
     """The MX step over its three parts (callables): (STEP_INPUTS) -> (s_next, out); with
     h_sizes (the hoisted parts of step_parts_hoisted), one more input h, the three parts'
-    run-constant values one after the other."""
-    sym = _step_symbols(ca.MX)
+    run-constant values one after the other. A structure with a law of its own
+    (structure.controller): its states follow the paper's blocks in s."""
+    own = structure is not None and structure.controller is not None
+    sym = _step_symbols(ca.MX, structure if own else None)
     s, cmd, air, rho, dt = sym["s"], sym["cmd"], sym["air"], sym["rho"], sym["dt"]
     p, a = sym["plant_parameters"], sym["plant_aero"]
     pc, ac, c = sym["controller_parameters"], sym["controller_aero"], sym["control_vector"]
@@ -327,11 +382,16 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     sv = signals.CARRIED.unpack(s)
     x, u_prev, xi, r = sv["x"], sv["u_prev"], sv["xi"], sv["r"]
     ai = signals.AIR.unpack(air)
-    u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac, rho, c)
+    if own:
+        cs = s[signals.CARRIED.size:]
+        u, u_in, u_out, dd, y, ydot, v, fstar, D, sat, cs_next = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac,
+                                                                       rho, c, cs)
+    else:
+        u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac, rho, c)
     xn, r, drift, (_, T, flap, f_load, len_err, power) = plant_step(first_f, rest_f, dynamic, x, u, u_prev,
                                                                   ai["plant"], p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(cmd)["yc"]
-    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r)
+    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r, *([cs_next] if own else []))
     out = ca.vertcat(u, u_in, u_out, dd, T, flap, y, ydot, v, fstar, f_load, len_err, sat,
                      ca.reshape(D, -1, 1), power, drift)
     return ca.Function(name, ins, [s_next, out], names, ["s_next", "out"])
@@ -346,7 +406,7 @@ def step_parts(structure: Structure) -> compiled.Parts:
     return compiled.Parts([lambda: control_law(structure, name=f"{name}_law"),
                            lambda: plant_first_stage(structure, name=f"{name}_first"),
                            lambda: plant_rest(structure, name=f"{name}_rest")],
-                          lambda parts: _join(*parts, name, dynamic=structure.plant.dynamic))
+                          lambda parts: _join(*parts, name, dynamic=structure.plant.dynamic, structure=structure))
 
 
 def hoist(f: ca.Function) -> tuple[ca.Function, ca.Function]:
@@ -387,13 +447,14 @@ def step_parts_hoisted(structure: Structure):
     builders = [split(k, make) for k, make in enumerate(base.parts)]
 
     def glue(cores):
-        return _join(*cores, name, [int(f.size1_in(f.n_in() - 1)) for f in cores], dynamic=structure.plant.dynamic)
+        return _join(*cores, name, [int(f.size1_in(f.n_in() - 1)) for f in cores], dynamic=structure.plant.dynamic,
+                     structure=structure)
 
     def par() -> ca.Function:
         for b in builders:
             b()
         pars = [made[k][1] for k in range(len(builders))]
-        syms = _step_symbols(ca.SX)
+        syms = _step_symbols(ca.SX, structure)
         h = ca.vertcat(*[f(*[syms[n] for n in f.name_in()]) for f in pars])
         names = RUN_CONSTANTS.block_names
         return ca.Function(f"{name}_par", [syms[n] for n in names], [h], list(names), ["h"])
@@ -407,15 +468,15 @@ def step_function(structure: Structure) -> ca.Function:
     return parts.glue(parts.functions())
 
 
-def pack_constants(constants) -> np.ndarray:
-    """The run constants as one vector (RUN_CONSTANTS): a packed vector as it is, or a
-    mapping {name: value} of every block by its name."""
+def pack_constants(constants, layout: signals.Layout = RUN_CONSTANTS) -> np.ndarray:
+    """The run constants as one vector (RUN_CONSTANTS, or a structure's :func:`run_constants`):
+    a packed vector as it is, or a mapping {name: value} of every block by its name."""
     if isinstance(constants, Mapping):
-        return RUN_CONSTANTS.pack(**constants)
+        return layout.pack(**constants)
     k = np.asarray(constants, float).ravel()
-    if k.size != RUN_CONSTANTS.size:
-        raise ValueError(f"the run constants: expected {RUN_CONSTANTS.size} numbers (RUN_CONSTANTS.pack(...)) "
-                         f"or a mapping of {', '.join(RUN_CONSTANTS.block_names)}, got {k.size} numbers")
+    if k.size != layout.size:
+        raise ValueError(f"the run constants: expected {layout.size} numbers (RUN_CONSTANTS.pack(...)) "
+                         f"or a mapping of {', '.join(layout.block_names)}, got {k.size} numbers")
     return k
 
 
@@ -470,10 +531,13 @@ class Stepper:
         # the time the step cost beyond the meanwhile work: about 0 but for a cache miss
         self.compile_seconds = time.perf_counter() - t0 - self.meanwhile_seconds
         K = self.chunk
-        s0, cmds, airs = ca.MX.sym("s0", NS), ca.MX.sym("cmds", NCMD, K), ca.MX.sym("airs", signals.AIR.size, K)
-        k = ca.MX.sym("constants", RUN_CONSTANTS.size)
-        const = RUN_CONSTANTS.unpack(k)
-        names = RUN_CONSTANTS.block_names
+        self.carried = carried_layout(self.structure)
+        self.run_constants = rc = run_constants(self.structure)
+        ns = self.carried.size
+        s0, cmds, airs = ca.MX.sym("s0", ns), ca.MX.sym("cmds", NCMD, K), ca.MX.sym("airs", signals.AIR.size, K)
+        k = ca.MX.sym("constants", rc.size)
+        const = rc.unpack(k)
+        names = rc.block_names
         acc = self.step.mapaccum("steps", K, [0], [0])
         args = [s0, cmds, airs] + [ca.repmat(const[n], 1, K) for n in names]
         if self.par is not None:
@@ -485,10 +549,10 @@ class Stepper:
     def run_steps(self, s0, cmds, airs, constants):
         """Step-by-step path: (states after each step (NS x K), outputs (NOUT x K)).
         constants: the run constants (:func:`pack_constants`: RUN_CONSTANTS packed, or by name)."""
-        const = RUN_CONSTANTS.unpack(pack_constants(constants))
-        args = [const[n] for n in RUN_CONSTANTS.block_names]
+        const = self.run_constants.unpack(pack_constants(constants, self.run_constants))
+        args = [const[n] for n in self.run_constants.block_names]
         K = cmds.shape[1]
-        S = np.empty((NS, K))
+        S = np.empty((self.carried.size, K))
         OUT = np.empty((NOUT, K))
         s = np.asarray(s0, float)
         h = () if self.par is None else (self.par.call(const)["h"],)
@@ -509,12 +573,12 @@ class Stepper:
             self._buffer = _Buffered(self.fused)
         b = self._buffer
         K = cmds.shape[1]
-        S = np.empty((NS, K))
+        S = np.empty((self.carried.size, K))
         OUT = np.empty((NOUT, K))
         s_in, cmd_in, air_in, const_in = b.ins
         s_out, o_out = b.outs
         s_in[:, 0] = s0
-        const_in[:, 0] = pack_constants(constants)
+        const_in[:, 0] = pack_constants(constants, self.run_constants)
         for j0 in range(0, K, self.chunk):
             n = min(self.chunk, K - j0)
             cmd_in[:, :n] = cmds[:, j0:j0 + n]

@@ -671,7 +671,10 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     air[signals.AIR.slice("plant")] = op.air_plant
     air[signals.AIR.slice("controller")] = op.air_controller
     ai = signals.AIR.unpack(air)
-    res = law_f(x, u_prev, xi, op.cmd, ai["controller"], pc, ac, rho, c)
+    own = () if st.structure.controller is None else (ca.MX(0, 1),)  # a law of its own (no states of its own)
+    if own and st.structure.controller.n_states:
+        raise ConfigError("linearize_step: a law with states of its own is not linearized here")
+    res = law_f(x, u_prev, xi, op.cmd, ai["controller"], pc, ac, rho, c, *own)
     u = res[0] + d
     y = res[4]
     # the dynamic rotor's states are states of the step too; the quasi-steady plant carries r

@@ -20,6 +20,8 @@ Each field's name is the mission file's key and its values are the vocabulary's
     Structure.plant_flapping     mission.plant_flapping
     Structure.controller_rotor   mission.controller_rotor
     Structure.outputs            (Python only: the trim's hold loop)
+    Structure.controller         mission.controller (None: the paper's law, kind paper; else a
+                                 twinlift.control.interface.Controller, keyed by its law)
 
 ``twinlift.Mission.structure`` is a mission's. A new choice is one field: on :class:`Plant`
 if the plant's system functions depend on it (rotor-speed states, say), on
@@ -119,13 +121,18 @@ class Structure:
     substituted, linearized about the lagged control) or "frozen" (Eq. 41 read literally:
     S with the rotor state held; twinlift.flight.simulate.control_law).
     outputs: the law's outputs: "paper" (Eq. 50) or "attachment" (the helicopters' c.g.s
-    replaced by their attachment points: the trim's hold loop)."""
+    replaced by their attachment points: the trim's hold loop).
+    controller: None (the paper's law of Eqs. 50-58, twinlift.flight.simulate.control_law) or
+    a twinlift.control.interface.Controller (another law in the step; equal, and hashed, by
+    its law's key: never by its numbers). Only the step depends on it: it is left out of
+    name() and key() when None, so the paper's step is the one it always was."""
 
     plant: Plant = field(default_factory=Plant)
     integrator: Integrator = "paper"
     plant_flapping: PlantFlapping = "lagged"
     controller_rotor: ControllerRotor = "quasi_steady"
     outputs: Outputs = "paper"
+    controller: object = None
 
     def __post_init__(self):
         if not isinstance(self.plant, Plant):
@@ -134,18 +141,25 @@ class Structure:
         vocabulary.check("plant_flapping", self.plant_flapping, vocabulary.PLANT_FLAPPING)
         vocabulary.check("controller_rotor", self.controller_rotor, vocabulary.CONTROLLER_ROTORS)
         vocabulary.check("outputs", self.outputs, vocabulary.OUTPUT_SETS)
+        if self.controller is not None and not (hasattr(self.controller, "key") and hasattr(self.controller, "ident")):
+            raise ConfigError(f"controller: expected None (the paper's) or a twinlift.control.interface.Controller, "
+                              f"got {type(self.controller).__name__}")
 
     def name(self) -> str:
         """The compiled step's name: ``step_<cables>_<integrator>_<plant_flapping>_<controller_rotor>_<outputs>``
         (``dynamic`` in the flapping's place for the dynamic rotor, whose flapping is a state)."""
         p = self.plant
         flapping = "dynamic" if p.dynamic else self.plant_flapping
-        return f"step_{p.cables}_{self.integrator}_{flapping}_{self.controller_rotor}_{self.outputs}"
+        name = f"step_{p.cables}_{self.integrator}_{flapping}_{self.controller_rotor}_{self.outputs}"
+        return name if self.controller is None else f"{name}_{self.controller.ident()}"
 
     def key(self) -> str:
         """The compile cache's key of the step: the plant's key, then every other field
         (``;integrator=paper;plant_flapping=lagged;...``)."""
-        rest = [f"{f.name}={getattr(self, f.name)}" for f in dataclasses.fields(self) if f.name != "plant"]
+        rest = [f"{f.name}={getattr(self, f.name)}" for f in dataclasses.fields(self)
+                if f.name not in ("plant", "controller")]
+        if self.controller is not None:
+            rest.append(f"controller={self.controller.key()}")
         return ";".join([self.plant.key(), *rest])
 
     def replace(self, **changes) -> "Structure":
