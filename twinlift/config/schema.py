@@ -483,6 +483,34 @@ class Controller(_Strict):
         return self
 
 
+class SensorNoise(_Strict):
+    """Standard deviations of the measurement's white noise per group of state entries
+    (every body's x, y, z; xd, yd, zd; phi, theta, psi; p, q, r)."""
+
+    position_ft: Number = Field(0.0, ge=0.0, le=1000.0)
+    velocity_fps: Number = Field(0.0, ge=0.0, le=1000.0)
+    attitude_deg: Number = Field(0.0, ge=0.0, le=90.0)
+    rate_dps: Number = Field(0.0, ge=0.0, le=1000.0)
+
+
+class SensorBias(_Strict):
+    """A constant error added to every entry of each group (same units as SensorNoise)."""
+
+    position_ft: Number = Field(0.0, ge=-1000.0, le=1000.0)
+    velocity_fps: Number = Field(0.0, ge=-1000.0, le=1000.0)
+    attitude_deg: Number = Field(0.0, ge=-90.0, le=90.0)
+    rate_dps: Number = Field(0.0, ge=-1000.0, le=1000.0)
+
+
+class Sensors(_Strict):
+    """`mission.sensors`: what the controller measures (twinlift.control.sensors): the true
+    state plus bias plus white noise, reproducible by seed."""
+
+    seed: int = Field(0, ge=0, le=2 ** 63 - 1)
+    noise: SensorNoise = Field(default_factory=SensorNoise)
+    bias: SensorBias = Field(default_factory=SensorBias)
+
+
 class Failure(_Strict):
     """Bounds of the run-time checks (a run stops with exit status 4 past them)."""
 
@@ -514,6 +542,7 @@ class FlightPlan(_Strict):
     plant_flapping: PlantFlapping = "lagged"
     controller_rotor: ControllerRotor = "quasi_steady"
     controller: Controller = Field(default_factory=Controller)
+    sensors: Optional[Sensors] = None
     gains: Gains = Field(default_factory=Gains)
     # parameters the controller's model assumes where they differ from the plant's
     # (model-uncertainty studies; e.g. {m4: 808} for a load 10 % heavier than modelled)

@@ -69,7 +69,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     def chunk(s, t, final=False):
         yc, ycd, ycdd = gen(t)
         airs = setup.air(t)
-        S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, const)
+        sens = {} if not st.structure.sensors else {"sensors": setup.sensors.errors(np.rint(t / setup.dt))}
+        S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, const, **sens)
         out = simulate.split_outputs(OUT)
         out["sigma_min"], out["rank_D"] = singular_values(out["D"])
         X = np.hstack([s[:, None], S[:, :-1]])  # the state at the start of each step

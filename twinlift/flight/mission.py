@@ -139,7 +139,7 @@ class Mission:
         s, m = self.config.system, self.config.mission
         return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model), integrator=m.integrator,
                          plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor,
-                         controller=self.controller)
+                         controller=self.controller, sensors=m.sensors is not None)
 
     @property
     def parameters(self) -> dict:
@@ -245,6 +245,8 @@ class Mission:
                       dt=m.time_step_s, segments=self.segments(), n_steps=m.n_steps(), y_trim=y_trim,
                       limits=self.limits, trim_seconds=trim_seconds, prepare_seconds=time.perf_counter() - t0)
         setup.commands = commands.Commands(setup.segments, y_trim, tr.velocity, c.mission.heading, setup.dt)
+        from ..control.sensors import Sensors
+        setup.sensors = Sensors.of(c)
         setup.air = air_data.provider(setup)
         setup.warnings = preflight_warnings(setup)
         for w in setup.warnings:
@@ -311,6 +313,7 @@ class Setup:
     trim_seconds: float = 0.0
     prepare_seconds: float = 0.0
     air: object = None            # air.points.Provider: the air each body meets
+    sensors: object = None        # control.sensors.Sensors: the measurement errors (None: the true state)
     commands: object = None       # control.commands.Commands
     warnings: list = field(default_factory=list)
 

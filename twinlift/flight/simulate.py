@@ -73,7 +73,7 @@ PER_STEP = ("cmd", "air")
 #: the step's inputs, in order: the carried state, the per-step inputs, the run constants
 STEP_INPUTS = ("s", *PER_STEP, *RUN_CONSTANTS.block_names)
 #: the length of each step input
-STEP_SIZES = {"s": NS, "cmd": NCMD, "air": signals.AIR.size,
+STEP_SIZES = {"s": NS, "cmd": NCMD, "air": signals.AIR.size, "sensor": signals.NX,
               **{n: RUN_CONSTANTS.block_size(n) for n in RUN_CONSTANTS.block_names}}
 
 
@@ -100,6 +100,15 @@ def run_constants(structure: Structure) -> signals.Layout:
                            for b in RUN_CONSTANTS.block_names])
 
 
+def step_inputs(structure: Structure | None = None) -> tuple:
+    """The step's inputs of a structure: STEP_INPUTS, with the measurement error "sensor"
+    (signals.STATE, internal units: twinlift.control.sensors) after the air when the
+    structure has sensors."""
+    if structure is None or not structure.sensors:
+        return STEP_INPUTS
+    return ("s", *PER_STEP, "sensor", *RUN_CONSTANTS.block_names)
+
+
 def _step_sizes(structure: Structure | None) -> dict:
     if structure is None or structure.controller is None:
         return STEP_SIZES
@@ -110,7 +119,7 @@ def _step_sizes(structure: Structure | None) -> dict:
 def _step_symbols(kind, structure: Structure | None = None) -> dict:
     """{name: symbol} of the step's inputs (kind ca.SX or ca.MX)."""
     sizes = _step_sizes(structure)
-    return {n: kind.sym(n, sizes[n]) for n in STEP_INPUTS}
+    return {n: kind.sym(n, sizes[n]) for n in step_inputs(structure)}
 
 
 def carried_state(structure: Structure, x, u, a, rho, air_plant=None) -> np.ndarray:
@@ -364,11 +373,13 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     run-constant values one after the other. A structure with a law of its own
     (structure.controller): its states follow the paper's blocks in s."""
     own = structure is not None and structure.controller is not None
-    sym = _step_symbols(ca.MX, structure if own else None)
+    sensed = structure is not None and structure.sensors
+    sym = _step_symbols(ca.MX, structure if own or sensed else None)
     s, cmd, air, rho, dt = sym["s"], sym["cmd"], sym["air"], sym["rho"], sym["dt"]
     p, a = sym["plant_parameters"], sym["plant_aero"]
     pc, ac, c = sym["controller_parameters"], sym["controller_aero"], sym["control_vector"]
-    ins, names = [sym[n] for n in STEP_INPUTS], list(STEP_INPUTS)
+    inputs = step_inputs(structure if sensed else None)
+    ins, names = [sym[n] for n in inputs], list(inputs)
     if h_sizes is not None:
         h = ca.MX.sym("h", sum(h_sizes))
         ins.append(h)
@@ -382,12 +393,14 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     sv = signals.CARRIED.unpack(s)
     x, u_prev, xi, r = sv["x"], sv["u_prev"], sv["xi"], sv["r"]
     ai = signals.AIR.unpack(air)
+    x_law = x + sym["sensor"] if sensed else x   # what the law sees: the measured state
     if own:
         cs = s[signals.CARRIED.size:]
-        u, u_in, u_out, dd, y, ydot, v, fstar, D, sat, cs_next = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac,
-                                                                       rho, c, cs)
+        u, u_in, u_out, dd, y, ydot, v, fstar, D, sat, cs_next = law_f(x_law, u_prev, xi, cmd, ai["controller"], pc,
+                                                                       ac, rho, c, cs)
     else:
-        u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x, u_prev, xi, cmd, ai["controller"], pc, ac, rho, c)
+        u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x_law, u_prev, xi, cmd, ai["controller"], pc, ac, rho,
+                                                              c)
     xn, r, drift, (_, T, flap, f_load, len_err, power) = plant_step(first_f, rest_f, dynamic, x, u, u_prev,
                                                                   ai["plant"], p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(cmd)["yc"]
@@ -539,16 +552,19 @@ class Stepper:
         const = rc.unpack(k)
         names = rc.block_names
         acc = self.step.mapaccum("steps", K, [0], [0])
-        args = [s0, cmds, airs] + [ca.repmat(const[n], 1, K) for n in names]
+        sens = [ca.MX.sym("sensors", signals.NX, K)] if self.structure.sensors else []
+        args = [s0, cmds, airs, *sens] + [ca.repmat(const[n], 1, K) for n in names]
         if self.par is not None:
             args.append(ca.repmat(self.par.call({n: const[n] for n in names})["h"], 1, K))
         S, OUT = acc(*args)
-        self.fused = ca.Function(f"fused_{name}_{K}", [s0, cmds, airs, k], [S, OUT],
-                                 ["s0", "cmds", "airs", "constants"], ["s", "out"])
+        self.fused = ca.Function(f"fused_{name}_{K}", [s0, cmds, airs, *sens, k], [S, OUT],
+                                 ["s0", "cmds", "airs", *(["sensors"] if sens else []), "constants"], ["s", "out"])
 
-    def run_steps(self, s0, cmds, airs, constants):
+    def run_steps(self, s0, cmds, airs, constants, sensors=None):
         """Step-by-step path: (states after each step (NS x K), outputs (NOUT x K)).
-        constants: the run constants (:func:`pack_constants`: RUN_CONSTANTS packed, or by name)."""
+        constants: the run constants (:func:`pack_constants`: RUN_CONSTANTS packed, or by name);
+        sensors: the measurement errors (48 x K) of a structure with sensors."""
+        sens = self._sensors(sensors, cmds.shape[1])
         const = self.run_constants.unpack(pack_constants(constants, self.run_constants))
         args = [const[n] for n in self.run_constants.block_names]
         K = cmds.shape[1]
@@ -557,13 +573,20 @@ class Stepper:
         s = np.asarray(s0, float)
         h = () if self.par is None else (self.par.call(const)["h"],)
         for j in range(K):
-            s_next, out = self.step(s, cmds[:, j], airs[:, j], *args, *h)
+            s_next, out = self.step(s, cmds[:, j], airs[:, j], *([sens[:, j]] if sens is not None else []), *args, *h)
             s = np.array(s_next).ravel()
             S[:, j] = s
             OUT[:, j] = np.array(out).ravel()
         return S, OUT
 
-    def run_fused(self, s0, cmds, airs, constants):
+    def _sensors(self, sensors, K):
+        if not self.structure.sensors:
+            if sensors is not None:
+                raise ValueError("measurement errors given to a step without sensors (Structure.sensors False)")
+            return None
+        return np.zeros((signals.NX, K)) if sensors is None else np.asarray(sensors, float)
+
+    def run_fused(self, s0, cmds, airs, constants, sensors=None):
         """Fused path: whole chunks in one compiled call (the last chunk padded). constants:
         as for :meth:`run_steps`.
 
@@ -575,7 +598,8 @@ class Stepper:
         K = cmds.shape[1]
         S = np.empty((self.carried.size, K))
         OUT = np.empty((NOUT, K))
-        s_in, cmd_in, air_in, const_in = b.ins
+        sens = self._sensors(sensors, K)
+        s_in, cmd_in, air_in, *sen_in, const_in = b.ins
         s_out, o_out = b.outs
         s_in[:, 0] = s0
         const_in[:, 0] = pack_constants(constants, self.run_constants)
@@ -583,6 +607,9 @@ class Stepper:
             n = min(self.chunk, K - j0)
             cmd_in[:, :n] = cmds[:, j0:j0 + n]
             air_in[:, :n] = airs[:, j0:j0 + n]
+            if sens is not None:
+                sen_in[0][:, :n] = sens[:, j0:j0 + n]
+                sen_in[0][:, n:] = 0.0
             if n < self.chunk:
                 cmd_in[:, n:] = cmds[:, j0 + n - 1:j0 + n]
                 air_in[:, n:] = airs[:, j0 + n - 1:j0 + n]

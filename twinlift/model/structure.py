@@ -20,6 +20,7 @@ Each field's name is the mission file's key and its values are the vocabulary's
     Structure.plant_flapping     mission.plant_flapping
     Structure.controller_rotor   mission.controller_rotor
     Structure.outputs            (Python only: the trim's hold loop)
+    Structure.sensors            mission.sensors (given or not)
     Structure.controller         mission.controller (None: the paper's law, kind paper; else a
                                  twinlift.control.interface.Controller, keyed by its law)
 
@@ -125,7 +126,10 @@ class Structure:
     controller: None (the paper's law of Eqs. 50-58, twinlift.flight.simulate.control_law) or
     a twinlift.control.interface.Controller (another law in the step; equal, and hashed, by
     its law's key: never by its numbers). Only the step depends on it: it is left out of
-    name() and key() when None, so the paper's step is the one it always was."""
+    name() and key() when None, so the paper's step is the one it always was.
+    sensors: False (the law sees the true state) or True (it sees the true state plus a
+    measurement error, one more per-step input of the step: twinlift.control.sensors;
+    mission.sensors); left out of name() and key() when False."""
 
     plant: Plant = field(default_factory=Plant)
     integrator: Integrator = "paper"
@@ -133,6 +137,7 @@ class Structure:
     controller_rotor: ControllerRotor = "quasi_steady"
     outputs: Outputs = "paper"
     controller: object = None
+    sensors: bool = False
 
     def __post_init__(self):
         if not isinstance(self.plant, Plant):
@@ -151,15 +156,18 @@ class Structure:
         p = self.plant
         flapping = "dynamic" if p.dynamic else self.plant_flapping
         name = f"step_{p.cables}_{self.integrator}_{flapping}_{self.controller_rotor}_{self.outputs}"
-        return name if self.controller is None else f"{name}_{self.controller.ident()}"
+        name = name if self.controller is None else f"{name}_{self.controller.ident()}"
+        return f"{name}_sensed" if self.sensors else name
 
     def key(self) -> str:
         """The compile cache's key of the step: the plant's key, then every other field
         (``;integrator=paper;plant_flapping=lagged;...``)."""
         rest = [f"{f.name}={getattr(self, f.name)}" for f in dataclasses.fields(self)
-                if f.name not in ("plant", "controller")]
+                if f.name not in ("plant", "controller", "sensors")]
         if self.controller is not None:
             rest.append(f"controller={self.controller.key()}")
+        if self.sensors:
+            rest.append("sensors=True")
         return ";".join([self.plant.key(), *rest])
 
     def replace(self, **changes) -> "Structure":
