@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Annotated, Literal, Optional
+from typing import Annotated, Literal, Optional, Union
 
 from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, field_validator, model_validator
 
@@ -232,6 +232,11 @@ class Trim(_Strict):
     bar_heading_deg: Number = Field(-45.0, ge=-360.0, le=360.0)  # psi3 = psi4 (Eq. 59)
     airspeed_kt: Number = Field(0.0, ge=0.0, le=80.0)    # steady flight in still air (ground speed)
     track_deg: Number = Field(0.0, ge=-360.0, le=360.0)  # its direction, from x toward y
+    #: the whole Eq. 59 formation turned by this heading (deg, from x toward y: the
+    #: helicopters' headings, the bar's bar_heading_deg + it, the load's offset with it), or
+    #: "into_wind": the helicopters face the mean wind (atmosphere.wind.from_deg); None: the
+    #: paper's (helicopters at heading 0, or along the track when flying)
+    formation_heading_deg: Union[Number, Literal["into_wind"], None] = None
 
     @field_validator("load_position_ft", mode="before")
     @classmethod

@@ -182,21 +182,22 @@ class Mission:
         of the whole formation in the mission's steady wind (cached). enforce_limits False:
         return a trim whose blade angles lie beyond the limits instead of raising TrimError
         (for study: it cannot be flown)."""
+        psi_bar, psi_heli = formation_headings(self.config, self.source)
         if not enforce_limits:
             c = self.config
             x4, y4 = c.trim.load_position_ft
             return twin_trim.trim(self.structure, self.parameters, self.rho, load_position=(x4, y4, -c.trim.load_height_ft),
-                                  psi_bar=c.trim.bar_heading_deg * DEG, limits=self.limits, aero=self.aero,
-                                  wind=air_data.trim_wind(c), velocity=air_data.trim_velocity(c))
+                                  psi_bar=psi_bar, limits=self.limits, aero=self.aero,
+                                  wind=air_data.trim_wind(c), velocity=air_data.trim_velocity(c), psi_heli=psi_heli)
         if self._trim is None:
             c = self.config
             x4, y4 = c.trim.load_position_ft
             try:
                 tr = twin_trim.trim(self.structure, self.parameters, self.rho,
                                     load_position=(x4, y4, -c.trim.load_height_ft),
-                                    psi_bar=c.trim.bar_heading_deg * DEG, limits=self.limits,
+                                    psi_bar=psi_bar, limits=self.limits,
                                     aero=self.aero, wind=air_data.trim_wind(c),
-                                    velocity=air_data.trim_velocity(c))
+                                    velocity=air_data.trim_velocity(c), psi_heli=psi_heli)
                 tr.check_limits(*self.limits)
             except TrimError as exc:
                 exc.source = self.source
@@ -337,6 +338,24 @@ class Setup:
 
 
 _FROM_FILE = object()
+
+
+def formation_headings(cfg, source: str = "<mission>"):
+    """(psi_bar, psi_heli) of the trim, rad: trim.bar_heading_deg and the paper's helicopter
+    headings (None: 0, or the track when flying), or, with trim.formation_heading_deg H, the
+    whole Eq. 59 formation turned by H (psi_bar = bar_heading_deg + H, the helicopters at H);
+    H "into_wind" is atmosphere.wind.from_deg (the helicopters' noses into the mean wind)."""
+    t = cfg.trim
+    H = t.formation_heading_deg
+    if H is None:
+        return t.bar_heading_deg * DEG, None
+    if H == "into_wind":
+        w = cfg.atmosphere.wind
+        if w.speed_kt <= 0.0:
+            raise ConfigError(f"{source}: trim.formation_heading_deg: expected a mean wind for into_wind "
+                              "(atmosphere.wind.speed_kt > 0), got none; give a heading in degrees")
+        H = w.from_deg
+    return (t.bar_heading_deg + H) * DEG, (H * DEG, H * DEG)
 
 
 def _resolve_controller(controller, mission):

@@ -234,7 +234,7 @@ def trim(structure: Structure, mb: dict, rho: float, load_position=(0.0, 0.0, 0.
     wind = system.still_air() if wind is None else np.asarray(wind, float)
     velocity = np.asarray(velocity, float)
     base = _trim_eq59(plant, mb, rho, load_position, psi_bar, guess, tol, limits, a)
-    if not np.any(wind) and not np.any(velocity):
+    if not np.any(wind) and not np.any(velocity) and psi_heli is None:
         return base
     if psi_heli is None:
         speed = float(np.hypot(*velocity[:2]))
