@@ -27,7 +27,7 @@ import custom_law  # noqa: E402  (examples/custom_law.py, beside this file)
 
 
 def figures(run) -> dict:
-    """The load's final distance from its target (ft), the peak swing change (ft), the peak |T1 - T2| (lb)."""
+    """The load's final distance from its target (ft), the peak swing change (ft), the peak tension difference (lb)."""
     s = run.series
     xbar, ybar = (s["x1"] + s["x2"]) / 2, (s["y1"] + s["y2"]) / 2
     miss = np.hypot(xbar - s["yc_xbar"], ybar - s["yc_ybar"]).iloc[-1]
@@ -35,7 +35,7 @@ def figures(run) -> dict:
     return {"complete": run.complete, "final position error (ft)": float(miss),
             "final height error (ft)": float(abs(s["z4"] - s["yc_z4"]).iloc[-1]),
             "peak swing change (ft)": float((swing - swing.iloc[0]).abs().max()),
-            "peak |T1 - T2| (lb)": float((s["T1"] - s["T2"]).abs().max())}
+            "peak T1 - T2 difference (lb)": float((s["T1"] - s["T2"]).abs().max())}
 
 
 def main(argv=None):
@@ -43,7 +43,8 @@ def main(argv=None):
     ap.add_argument("--out", default="results/custom_controller", help="folder for the runs' files")
     ap.add_argument("--quick", action="store_true", help="20 s (the lift and the start of the move)")
     args = ap.parse_args(argv)
-    quick = {"mission.end_time_s": 20, "mission.segments[1].duration_s": 14} if args.quick else {}
+    quick = ({"mission.end_time_s": 20, "mission.segments[1].duration_s": 14, "mission.segments[1].target_ft": 100}
+             if args.quick else {})
     mission = tl.Mission.from_yaml(HERE / "custom_controller.yaml", quick)
     law = Controller(custom_law.build, name="custom_law")
     runs = {"paper's law": mission.with_controller("paper").run(),

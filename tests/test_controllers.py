@@ -163,3 +163,23 @@ def _load_miss(s) -> float:
     dy = s["y4"] - s["y4"].iloc[0] - (s["yc_ybar"] - s["yc_ybar"].iloc[0])
     dz = s["z4"] - s["yc_z4"]
     return float(np.sqrt(dx ** 2 + dy ** 2 + dz ** 2).iloc[-1])
+
+
+@pytest.mark.slow
+def test_a_campaign_compares_controllers(tmp_path):
+    """grid: [{name: mission.controller.kind, values: [paper, lqr]}]: each sample flown by its
+    law, runs.parquet records which (two different final errors: two laws flew)."""
+    import subprocess
+
+    import pandas as pd
+    from conftest import BIN
+    (tmp_path / "c.yaml").write_text(
+        f"mission: {EX / 'paper_mission.yaml'}\ngrid:\n  - {{name: mission.controller.kind, values: [paper, lqr]}}\n"
+        "set:\n  mission.end_time_s: 10\n"
+        "  mission.segments: [{channel: height, start_s: 0, duration_s: 6, target_ft: 25}]\n")
+    r = subprocess.run([str(BIN / "twinlift-campaign"), str(tmp_path / "c.yaml"), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0, r.stderr[-2000:]
+    runs = pd.read_parquet(tmp_path / "o" / "runs.parquet").set_index("mission.controller.kind")
+    assert sorted(runs.index) == ["lqr", "paper"] and runs["complete"].all()
+    assert abs(runs.loc["lqr", "final_position_error_ft"] - runs.loc["paper", "final_position_error_ft"]) > 0.01

@@ -101,3 +101,25 @@ def test_swing_damping_linear_mode(tmp_path):
     first_root = rows[0].split("(")[0].split()[-1]
     assert first_root == "-0.0121+0.379i", rows[0]
     assert float(rows[1].split()[3]) < 1e-6
+
+
+def test_sensor_noise_quick(tmp_path):
+    """scripts/sensor_noise.py (docs/controllers.md): without noise both laws hold the hover
+    exactly; with noise the load moves, and both flights complete."""
+    out = tmp_path / "out"
+    _run([ROOT / "scripts" / "sensor_noise.py", "--quick", "--out", out], tmp_path)
+    rows = json.loads((out / "sensor_noise.json").read_text())["rows"]
+    assert all(r["complete"] for r in rows) and (out / "sensor_noise.png").stat().st_size > 0
+    for kind in ("paper", "lqr"):
+        quiet, noisy = (r["load_rms_ft"] for r in rows if r["kind"] == kind)
+        assert quiet < 1e-9 < 1e-3 < noisy
+
+
+def test_custom_controller_example_quick(tmp_path):
+    """examples/custom_controller.py: the custom law flies from Python and from its mission
+    file, with other gains too; every flight completes."""
+    out = tmp_path / "out"
+    text = _run([ROOT / "examples" / "custom_controller.py", "--quick", "--out", out], tmp_path)
+    rows = [ln for ln in text.splitlines() if ln.startswith("| ") and not ln.startswith("| flight")]
+    assert len(rows) == 4 and all(" | True | " in ln for ln in rows), text
+    assert (out / "custom_mission_file" / "timeseries.csv").is_file()
