@@ -70,7 +70,7 @@ CASES = [
      "max_airspeed_kt, min_tension_lb, max_heading_error_deg, max_power_hp, min_trim_margin_deg"),
     ("unknown-trim", "trim:\n  load_heigth_ft: 3\n", [],
      f"{F}: trim.load_heigth_ft: unknown key (did you mean 'load_height_ft'?); valid keys here: "
-     "load_position_ft, load_height_ft, bar_heading_deg, airspeed_kt, track_deg"),
+     "load_position_ft, load_height_ft, bar_heading_deg, airspeed_kt, track_deg, formation_heading_deg"),
     ("unknown-aero", "system:\n  aero:\n    uh60: {rhoo: 0.002}\n", [],
      f"{F}: system.aero.uh60.rhoo: unknown name (did you mean 'rho'?); the names are those of "
      "twinlift/aero/data/uh60.yaml"),
