@@ -116,6 +116,7 @@ class FailureKind(str, enum.Enum):
     AIRSPEED = "airspeed"            #: a helicopter's speed beyond failure.max_airspeed_kt
     HEADING = "heading"              #: a heading error beyond failure.max_heading_error_deg
     POWER = "power"                  #: rotor power beyond failure.max_power_hp
+    ROTOR_SPEED = "rotor_speed"      #: a main rotor below failure.min_rotor_speed_fraction of nominal (system.engines)
     SATURATION = "saturation"        #: controls saturated longer than failure.max_saturation_s
 
     __str__ = str.__str__            # "rank", not "FailureKind.RANK" (Python 3.10 to 3.12 alike)

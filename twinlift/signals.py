@@ -186,11 +186,18 @@ def air_point(name: str) -> slice:
 #: induced inflow lambda0, lambda1s, lambda1c, + down, and the tip-path plane a1, b1, rad)
 ROTOR_STATES = tuple(f"{r}_{n}" for n in (1, 2) for r in ("lambda0", "lambda1s", "lambda1c", "a1", "b1"))
 NR = len(ROTOR_STATES)
+#: the drive train's states of helicopter n = 1, 2 (twinlift.model.drivetrain, system.engines):
+#: main-rotor speed (rad/s), the engine lag's output (hp), the governor's integral state (rad)
+DRIVE_STATES = tuple(f"{d}_{n}" for n in (1, 2) for d in ("omega_mr", "P_lag", "gov_int"))
+ND = len(DRIVE_STATES)
+#: what the drive train gives per step: each main rotor's speed (rad/s), the power available (hp)
+DRIVE_OUT = ("omega_mr_1", "omega_mr_2", "P_avail_1", "P_avail_2")
 #: carried state s of the closed loop: x (48), the lagged control u(t - dt) (8), the
 #: outer loop's integral states (14), the dynamic rotor's states (10; carried unchanged by
-#: the quasi-steady plant: structure.Plant.rotor_model)
+#: the quasi-steady plant: structure.Plant.rotor_model), the drive train's states (6; carried
+#: unchanged without engines: structure.Plant.engines)
 CARRIED = Layout([("x", STATE), ("u_prev", tuple(f"{c}_prev" for c in CONTROLS)),
-                  ("xi", tuple(f"xi_{y}" for y in OUTPUTS)), ("r", ROTOR_STATES)])
+                  ("xi", tuple(f"xi_{y}" for y in OUTPUTS)), ("r", ROTOR_STATES), ("drive", DRIVE_STATES)])
 #: per-step command input: yc, yc', yc'' (Eqs. 58, 60-62)
 COMMAND = Layout([("yc", OUTPUTS), ("ycd", tuple(f"{y}_dot" for y in OUTPUTS)),
                   ("ycdd", tuple(f"{y}_ddot" for y in OUTPUTS))])
@@ -202,9 +209,10 @@ CTRL = Layout([("K_P", NY), ("K_D", NY), ("K_I", NY), ("weights", NY), ("sas_gai
                ("swing", ("swing_along", "swing_across"))])
 #: per-step outputs of the step (at the start of the step, the control applied over it);
 #: power: main- then tail-rotor shaft power of helicopter 1, then 2 (ft lb/s); drift: each
-#: cable's length error at the end of the step before the projection (ft; inelastic cables)
+#: cable's length error at the end of the step before the projection (ft; inelastic cables);
+#: drive: DRIVE_OUT (zeros without engines)
 STEP_OUT = Layout([("u", NU), ("u_in", NU), ("u_out", NU), ("sas_delta_in", NU), ("T", 4),
                    ("flapping", FLAPPING), ("y", NY), ("ydot", NY), ("v", NY), ("fstar", NY),
                    ("load_aero_force", 3), ("length_error", 4), ("saturated", NU), ("D", NY * NU),
                    ("power", ("P_mr_1", "P_tr_1", "P_mr_2", "P_tr_2")),
-                   ("drift", ("drift_1", "drift_2", "drift_3", "drift_4"))])
+                   ("drift", ("drift_1", "drift_2", "drift_3", "drift_4")), ("drive", DRIVE_OUT)])

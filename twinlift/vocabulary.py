@@ -16,6 +16,8 @@ words (tests/test_structure.py checks both).
    ============== ================= ======================== =====================================
    Cables         CABLES            system.cables            inelastic (the paper's), elastic (Eq. 29)
    RotorModel     ROTOR_MODELS      system.rotor_model       quasi_steady (Eqs. 39-41), dynamic
+   Engines        ENGINES           system.engines.model     none (constant rotor speed, the paper's),
+                                                             t700 (rotor speed a state, two T700s)
    Integrator     INTEGRATORS       mission.integrator       paper, rk4 (twinlift.flight.integrators)
    PlantFlapping  PLANT_FLAPPING    mission.plant_flapping   lagged (Eq. 41), physical (Eq. 39)
    ControllerRotor CONTROLLER_ROTORS mission.controller_rotor quasi_steady, frozen (the law's S)
@@ -50,6 +52,7 @@ from .io import tables
 
 Cables = Literal["inelastic", "elastic"]
 RotorModel = Literal["quasi_steady", "dynamic"]
+Engines = Literal["none", "t700"]
 Integrator = Literal["paper", "rk4"]
 PlantFlapping = Literal["lagged", "physical"]
 ControllerRotor = Literal["quasi_steady", "frozen"]
@@ -58,6 +61,7 @@ ControllerKind = Literal["paper", "lqr", "custom"]
 
 CABLES: tuple = get_args(Cables)
 ROTOR_MODELS: tuple = get_args(RotorModel)
+ENGINES: tuple = get_args(Engines)
 INTEGRATORS: tuple = get_args(Integrator)
 PLANT_FLAPPING: tuple = get_args(PlantFlapping)
 CONTROLLER_ROTORS: tuple = get_args(ControllerRotor)

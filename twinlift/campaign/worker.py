@@ -259,7 +259,7 @@ def _series_bytes(flight, sample: int, source: str, values: dict) -> bytes:
     with tempfile.TemporaryDirectory(prefix="twinlift-sample-") as d:
         p = Path(d) / "series.parquet"
         meta = {"sample": sample, "complete": bool(flight.complete), "mission_file": source, "overrides": values}
-        results.write_parquet(p, flight.data, metadata={"twinlift": meta})
+        results.write_parquet(p, flight.data, metadata={"twinlift": meta}, names=flight.columns)
         return p.read_bytes()
 
 

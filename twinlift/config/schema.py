@@ -32,7 +32,7 @@ from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, field_va
 from .. import signals, vocabulary
 from ..errors import suggest
 from ..io import tables
-from ..vocabulary import Cables, ControllerKind, ControllerRotor, Integrator, PlantFlapping, RotorModel
+from ..vocabulary import Cables, ControllerKind, ControllerRotor, Engines, Integrator, PlantFlapping, RotorModel
 from .messages import At
 from .yamlio import show
 
@@ -197,9 +197,19 @@ class Aero(_Strict):
         return v
 
 
+class EngineSystem(_Strict):
+    """system.engines: the engines and the rotor speed (twinlift.model.drivetrain; docs/engines.md).
+    model: none (the paper's constant rotor speed) or t700 (each helicopter's main-rotor speed a
+    state, two T700-GE-700s, governor, transmission limit; the numbers are uh60.yaml's eng_*,
+    gov_* and drive_* entries, set through system.aero.uh60)."""
+
+    model: Engines = "none"
+
+
 class System(_Strict):
     cables: Cables = "inelastic"
     rotor_model: RotorModel = "quasi_steady"
+    engines: EngineSystem = Field(default_factory=EngineSystem)
     air_density_slug_ft3: Number = 0.0023769
     parameters: dict[str, Number] = Field(default_factory=dict)
     aero: Aero = Field(default_factory=Aero)
@@ -218,6 +228,13 @@ class System(_Strict):
             raise ValueError(f"expected an air density from 0.0005 (about 40,000 ft) to 0.003 slug/ft^3 "
                              f"(cold air at sea level; standard: 0.0023769), got {show(v)}")
         return v
+
+    @model_validator(mode="after")
+    def _engines(self):
+        if self.engines.model != "none" and self.rotor_model == "dynamic":
+            raise At(("engines", "model"), f"expected none with system.rotor_model: dynamic (the rotor-speed "
+                     f"state is built for the quasi-steady rotor), got {self.engines.model}")
+        return self
 
 
 # ---------------------------------------------------------------- trim:
@@ -532,6 +549,11 @@ class Failure(_Strict):
     #: a helicopter's rotor power (main + tail) beyond this stops the run [power]; None:
     #: monitored only (a warning in the summary against the UH-60A's ratings)
     max_power_hp: Optional[Number] = Field(None, gt=0)
+    #: with system.engines (the rotor speed a state), a main rotor slower than this fraction
+    #: of its nominal speed (uh60.yaml mr_omega) stops the run [rotor_speed]; 0.90:
+    #: engineering choice (docs/engines.md: droop below 95 % is a UH-60A shortcoming, USAAEFA
+    #: 83-17; the rotor data are for speeds near nominal)
+    min_rotor_speed_fraction: Number = Field(0.90, gt=0, lt=1)
     #: a trim whose smallest control margin is below this gives a pre-flight warning;
     #: 2 deg: engineering choice, above the 1.56 deg of collective the paper's 25-ft lift in
     #: 6 s takes from its trim (26.53 -> 28.09 deg, twinlift's paper mission)

@@ -30,10 +30,11 @@ class Flight:
     steps: int = 0
     final_state: np.ndarray | None = None
     extras: dict = field(default_factory=dict)
+    #: the series' column names (results.columns(drive))
+    columns: tuple = field(default_factory=results.columns)
 
     def column(self, name: str) -> np.ndarray:
-        from ..io.results import columns
-        return self.data[:, columns().index(name)]
+        return self.data[:, self.columns.index(name)]
 
 
 
@@ -48,7 +49,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     rows, from t = 0 to t = 112 s."""
     st = setup.stepper
     K = st.chunk
-    ncols = len(results.columns())
+    drive = st.structure.plant.drive
+    ncols = len(results.columns(drive))
     data = np.empty((setup.n_steps + 1, ncols))  # preallocated: no copy at the end
     s = simulate.carried_state(st.structure, setup.trim.x, setup.trim.u, setup.plant_aero, setup.rho,
                                setup.air(np.zeros(1))[signals.AIR.slice("plant"), 0])
@@ -86,7 +88,7 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
             X, t, airs = X[:, :n], t[:n], airs[:, :n]
             out = {k: v[..., :n] for k, v in out.items()}
             yc = yc[:, :n]
-        block = results.rows(t, X, out, yc, setup.trim.u, m4, airs)
+        block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive)
         for sink in sinks:
             sink.write(block)
         data[rows:rows + block.shape[0]] = block
@@ -112,11 +114,11 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
         else:  # the last row: the state the run ended in (t_end, or the interruption)
             t = np.array([done * setup.dt])
             _, out, X, airs, yc = chunk(s, t, final=True)
-            block = results.rows(t, X, out, yc, setup.trim.u, m4, airs)
+            block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive)
             for sink in sinks:
                 sink.write(block)
             data[rows:rows + 1] = block
             rows += 1
     return Flight(data=data[:rows], complete=failure is None and not interrupted, failure=failure,
                   interrupted=interrupted, wall_seconds=time.perf_counter() - t0, steps=done,
-                  final_state=s)
+                  final_state=s, columns=results.columns(drive))

@@ -133,11 +133,11 @@ class Mission:
     @property
     def structure(self) -> Structure:
         """Every choice of the mission file that changes the equations, under the file's names
-        (twinlift.model.structure.Structure): system.cables, system.rotor_model and the UH-60
+        (twinlift.model.structure.Structure): system.cables, system.rotor_model, system.engines.model and the UH-60
         model options of system.aero.uh60 (its plant part, Plant.of), mission.integrator,
         mission.plant_flapping, mission.controller_rotor. The other data are run-time inputs."""
         s, m = self.config.system, self.config.mission
-        return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model), integrator=m.integrator,
+        return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model, s.engines.model), integrator=m.integrator,
                          plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor,
                          controller=self.controller, sensors=m.sensors is not None)
 
@@ -395,8 +395,10 @@ def _file_controller(mission):
 
 def preflight_warnings(setup) -> list[str]:
     """What the trim says before the flight: controls close to their limits (below
-    mission.failure.min_trim_margin_deg) and rotor power above the UH-60A's ratings; and
-    what the air's provider notes (a turbulence field on a coarsened grid)."""
+    mission.failure.min_trim_margin_deg), rotor power above the UH-60A's ratings and, with
+    system.engines, above the power the engines have there (twinlift.model.drivetrain): the
+    rotor will droop from the start; and what the air's provider notes (a turbulence field on
+    a coarsened grid)."""
     from ..aero import ratings
     out = []
     lo, hi = setup.limits
@@ -426,4 +428,14 @@ def preflight_warnings(setup) -> list[str]:
         r = ratings.check_power(hp)
         if r:
             out.append(f"helicopter {i + 1} needs {hp:,.0f} hp at the trim: {r}")
+        if setup.structure.plant.drive:
+            from ..model import drivetrain
+            P = {k: float(v) for k, v in P_heli.items()}
+            need = hp + P["drive_accessory_hp"]
+            avail = float(drivetrain.power_available(P, setup.rho))
+            if need > avail:
+                out.append(f"helicopter {i + 1} needs {need:,.0f} hp at the trim (rotors {hp:,.0f} hp, accessories "
+                           f"{P['drive_accessory_hp']:g} hp) with {avail:,.0f} hp available (system.engines: "
+                           f"{setup.structure.plant.engines}, at rho = {setup.rho:.6g} slug/ft^3): its rotor "
+                           "speed will droop from the start")
     return out + list(getattr(setup.air, "warnings", ()))

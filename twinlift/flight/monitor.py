@@ -10,7 +10,8 @@ paper's models assume taut cables) [slack]; a helicopter roll or pitch beyond
 failure.max_attitude_deg [attitude]; a helicopter speed beyond failure.max_airspeed_kt
 [airspeed] (both outside the envelope the quasi-steady model is used in); a heading
 error beyond failure.max_heading_error_deg [heading]; rotor power beyond
-failure.max_power_hp [power]; controls saturated for longer than failure.max_saturation_s
+failure.max_power_hp [power]; with system.engines, a main rotor below
+failure.min_rotor_speed_fraction of its nominal speed [rotor_speed]; controls saturated for longer than failure.max_saturation_s
 [saturation].
 """
 
@@ -163,6 +164,22 @@ def _power(c: Chunk):
     return P.max(axis=0) > f.max_power_hp, lambda k: (
         f"helicopter {int(np.argmax(P[:, k])) + 1} needs {P[:, k].max():,.0f} hp, beyond "
         f"failure.max_power_hp = {f.max_power_hp:g} hp")
+
+
+@check(FailureKind.ROTOR_SPEED)
+def _rotor_speed(c: Chunk):
+    setup = c.monitor.setup
+    if not setup.structure.plant.drive:
+        return None
+    from ..model import system  # the aerodynamic data's layout
+    nominal = float(setup.plant_aero[system.AERO.names.index("mr_omega")])
+    om, f = c.out["drive"][0:2], c.f
+    low = om < f.min_rotor_speed_fraction * nominal
+    return low.any(axis=0), lambda k: (
+        f"helicopter {int(np.argmin(om[:, k])) + 1}'s main rotor at {om[:, k].min():.3g} rad/s, "
+        f"{100 * om[:, k].min() / nominal:.1f} % of nominal ({nominal:g} rad/s), below "
+        f"failure.min_rotor_speed_fraction = {f.min_rotor_speed_fraction:g} (power required beyond the "
+        "power available: system.engines)")
 
 
 @check(FailureKind.SATURATION)

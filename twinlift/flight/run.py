@@ -87,7 +87,7 @@ class Run:
         (units in ``series.attrs["units"]``)."""
         if self._series is None:
             import pandas as pd
-            df = pd.DataFrame(self.flight.data, columns=list(results.columns()))
+            df = pd.DataFrame(self.flight.data, columns=list(self.flight.columns))
             df.attrs["units"] = dict(results.column_units())
             self._series = df
         return self._series
@@ -112,7 +112,7 @@ class Run:
     # ------------------------------------------------------------ figures and files
     def figures(self) -> dict:
         """{name: matplotlib Figure}: the paper's Figs. 5-12 (an incomplete run says so)."""
-        cols = results.columns()
+        cols = self.flight.columns
         series = {c: self.flight.data[:, k] for k, c in enumerate(cols)}
         return plots.paper_figures(series, title=Path(self.mission.source).stem, stopped=self.stopped_text())
 
@@ -125,14 +125,15 @@ class Run:
         from ..errors import OutputError
         names = list(written)
         if "csv" in formats and "timeseries.csv" not in names:
-            w = results.CsvWriter(out.path("timeseries.csv"), background=False)
+            w = results.CsvWriter(out.path("timeseries.csv"), background=False, names=self.flight.columns)
             w.write(self.flight.data)
             w.close()
             names.append("timeseries.csv")
         if "parquet" in formats:
             results.write_parquet(out.path("timeseries.parquet"), self.flight.data,
                                   metadata={"twinlift": {"complete": self.complete,
-                                                         "mission_file": self.mission.source}})
+                                                         "mission_file": self.mission.source}},
+                                  names=self.flight.columns)
             names.append("timeseries.parquet")
         results.write_json(out.path("trim.json"), self.trim.as_dict())
         names.append("trim.json")

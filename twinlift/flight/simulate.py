@@ -52,7 +52,7 @@ import numpy as np
 from .. import compiled, signals
 from ..control import feedback, sas
 from . import integrators
-from ..model import equations, system
+from ..model import drivetrain, equations, system
 from ..model.structure import Structure
 from ..aero import uh60
 from ..errors import InstallationError
@@ -126,13 +126,20 @@ def carried_state(structure: Structure, x, u, a, rho, air_plant=None) -> np.ndar
     """The carried state s (signals.CARRIED) of a run that starts at rest in (x, u): the
     trim's control as the lagged one, zero integral states and, for the dynamic plant, its
     rotor states at rest (system's rotor_rest; zeros for the quasi-steady plant, which
-    carries them unchanged). a: the plant's aerodynamic data; air_plant: the plant's air
+    carries them unchanged); with engines, the drive train in balance at the nominal rotor
+    speed (drivetrain.initial_state; zeros without, carried unchanged). a: the plant's aerodynamic data; air_plant: the plant's air
     input at the start (still air if None)."""
     r = np.zeros(signals.NR)
+    air = system.still_air() if air_plant is None else np.asarray(air_plant, float)
     if structure.plant.dynamic:
-        air = system.still_air() if air_plant is None else np.asarray(air_plant, float)
         r = np.array(system.functions(structure.plant)["rotor_rest"](x, u, a, rho, air)).ravel()
-    s = np.r_[np.asarray(x, float), np.asarray(u, float), np.zeros(signals.NY), r]
+    d = np.zeros(signals.ND)
+    if structure.plant.drive:  # at the nominal speed, in balance (drivetrain.initial_state)
+        f = system.functions(dataclasses.replace(structure.plant, engines="none"))
+        z = f["rotor_state"](x, u, a, rho, air)
+        power = np.array(f["wrench"](x, u, z, a, rho, air)[1]).ravel()
+        d = drivetrain.initial_state(power, system.aero_tables(np.asarray(a, float))[0], rho)
+    s = np.r_[np.asarray(x, float), np.asarray(u, float), np.zeros(signals.NY), r, d]
     if carried_layout(structure) is not signals.CARRIED:  # the law's own states, at their initial values
         s = np.r_[s, structure.controller.initial_states()]
     return s
@@ -208,7 +215,8 @@ def design_terms(structure: Structure):
     d_delta (the SAS, Eqs. 43-45), y, ydot (Eqs. 50-51), D, fstar (Eq. 56)} (SX), for the
     structure's controller_rotor, outputs, and the plant's rotor model and options
     (:func:`control_law`)."""
-    law_plant = dataclasses.replace(structure.plant, cables="inelastic")
+    # the design model flies at the nominal rotor speed (engines "none") whatever the plant's
+    law_plant = dataclasses.replace(structure.plant, cables="inelastic", engines="none")
     f = system.functions(law_plant)
 
     def terms(x, u_prev, air_c, pc, ac, rho, k):
@@ -256,6 +264,8 @@ def plant_first_stage(structure: Structure, name: str = "plant_first") -> ca.Fun
     plant = structure.plant
     if plant.dynamic:
         return _dynamic_first_stage(plant, name)
+    if plant.drive:
+        return _drive_first_stage(structure, name)
     f = system.functions(plant)
     x, u, u_prev, air, p, a, rho = _plant_symbols()
     z0 = _rotor(f, structure.plant_flapping, u, u_prev, a, rho, air)(x, 0.0)
@@ -319,6 +329,79 @@ def _dynamic_rest(plant, integrator, name):
                        [*_PLANT_INPUTS, "dt", "x2dot0", "r_dot0", "r"], ["x_next", "drift", "r_next"])
 
 
+def _drive_rotor(f, flapping, u, u_prev, a, rho, air):
+    """_rotor at the main-rotor speeds omega (2) of the drive train's states."""
+    def rotor(xs, tau, om):
+        uk = u_prev if flapping == "lagged" and tau < 1.0 else u
+        return f["rotor_state_om"](xs, uk, om, a, rho, air)
+    return rotor
+
+
+def _drive_first_stage(structure, name):
+    """plant_first_stage of the plant with the rotor speed as a state (plant.engines,
+    twinlift.model.drivetrain): (x, u, u_prev, air, plant_parameters, plant_aero, rho, d) ->
+    (x2', T, flapping, load aerodynamic force, cable-length error, rotor powers, d', drive):
+    d the drive states (signals.DRIVE_STATES), drive its outputs (signals.DRIVE_OUT)."""
+    f = system.functions(structure.plant)
+    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    d = ca.SX.sym("d", signals.ND)
+    om = ca.vertcat(*drivetrain.omega_of(d))
+    z0 = _drive_rotor(f, structure.plant_flapping, u, u_prev, a, rho, air)(x, 0.0, om)
+    x2dot0, T, w, power = f["accel_om"](x, u, z0, om, p, a, rho, air)
+    d_dot, drive = drivetrain.system_derivatives(d, power, system.aero_tables(a)[0], rho)
+    len_err = equations.fn("length_error")(x[:signals.NX1], p)
+    nz = system.NZ
+    flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
+    return ca.Function(name, [x, u, u_prev, air, p, a, rho, d],
+                       [x2dot0, T, flap, w[18:21], len_err, power, d_dot, drive], [*_PLANT_INPUTS, "d"],
+                       ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power", "d_dot", "drive"])
+
+
+def _drive_rest(structure, name):
+    """plant_rest of the plant with the rotor speed as a state: (x, u, u_prev, air,
+    plant_parameters, plant_aero, rho, dt, x2' and d' of the first stage, d) -> (x_next,
+    drift, d_next): the drive states integrated with the velocities (the integrator's
+    second-order part), by the same stages, as the dynamic rotor's states are."""
+    plant = structure.plant
+    f = system.functions(plant)
+    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    dt = ca.SX.sym("dt")
+    n2 = signals.NX - signals.NX1
+    x2dot0 = ca.SX.sym("x2dot0", n2)
+    d = ca.SX.sym("d", signals.ND)
+    d_dot0 = ca.SX.sym("d_dot0", signals.ND)
+    rotor = _drive_rotor(f, structure.plant_flapping, u, u_prev, a, rho, air)
+    P = system.aero_tables(a)[0]
+    x1, x2e = x[:signals.NX1], ca.vertcat(x[signals.NX1:], d)
+
+    def kin(x1_, x2e_):
+        return ca.mtimes(equations.fn("E")(x1_), x2e_[:n2])
+
+    def acc(x1_, x2e_, tau):
+        if x1_ is x1 and x2e_ is x2e:
+            return ca.vertcat(x2dot0, d_dot0)
+        xs, ds = ca.vertcat(x1_, x2e_[:n2]), x2e_[n2:]
+        om = ca.vertcat(*drivetrain.omega_of(ds))
+        x2dot, _, _, power = f["accel_om"](xs, u, rotor(xs, tau, om), om, p, a, rho, air)
+        return ca.vertcat(x2dot, drivetrain.system_derivatives(ds, power, P, rho)[0])
+
+    x1n, x2en = integrators.step(kin, acc, x1, x2e, dt, structure.integrator)
+    xn = ca.vertcat(x1n, x2en[:n2])
+    drift = equations.fn("length_error")(x1n, p)
+    if plant.cables == "inelastic":
+        xn = equations.projection_function()(xn, p)
+    return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0, d_dot0, d], [xn, drift, x2en[n2:]],
+                       [*_PLANT_INPUTS, "dt", "x2dot0", "d_dot0", "d"], ["x_next", "drift", "d_next"])
+
+
+def drive_plant_step(first_f, rest_f, x, u, u_prev, air, p, a, rho, dt, d):
+    """plant_step of the plant with the rotor speed as a state: ``(x_next, d_next, drift,
+    first, drive)``, first as plant_step's, drive the drive train's outputs (DRIVE_OUT)."""
+    *first, d_dot0, drive = first_f(x, u, u_prev, air, p, a, rho, d)
+    xn, drift, dn = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0], d_dot0, d)
+    return xn, dn, drift, tuple(first), drive
+
+
 def plant_rest(structure: Structure, name: str = "plant_rest") -> ca.Function:
     """SX function of the rest of the plant's step: (x, u, u_prev, air, plant_parameters,
     plant_aero, rho, dt, x2' of the first stage) -> (x_next, drift): the other stages of the
@@ -328,6 +411,8 @@ def plant_rest(structure: Structure, name: str = "plant_rest") -> ca.Function:
     plant = structure.plant
     if plant.dynamic:
         return _dynamic_rest(plant, structure.integrator, name)
+    if plant.drive:
+        return _drive_rest(structure, name)
     f = system.functions(plant)
     x, u, u_prev, air, p, a, rho = _plant_symbols()
     dt = ca.SX.sym("dt")
@@ -367,11 +452,13 @@ def plant_step(first_f, rest_f, dynamic: bool, x, u, u_prev, air, p, a, rho, dt,
 
 
 def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False,
-          structure: Structure | None = None) -> ca.Function:
+          structure: Structure | None = None, drive: bool = False) -> ca.Function:
     """The MX step over its three parts (callables): (STEP_INPUTS) -> (s_next, out); with
     h_sizes (the hoisted parts of step_parts_hoisted), one more input h, the three parts'
     run-constant values one after the other. A structure with a law of its own
-    (structure.controller): its states follow the paper's blocks in s."""
+    (structure.controller): its states follow the paper's blocks in s. drive: the plant has
+    the rotor speed as a state (its parts take the drive states, drive_plant_step); else they
+    are carried."""
     own = structure is not None and structure.controller is not None
     sensed = structure is not None and structure.sensors
     sym = _step_symbols(ca.MX, structure if own or sensed else None)
@@ -401,12 +488,17 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     else:
         u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x_law, u_prev, xi, cmd, ai["controller"], pc, ac, rho,
                                                               c)
-    xn, r, drift, (_, T, flap, f_load, len_err, power) = plant_step(first_f, rest_f, dynamic, x, u, u_prev,
-                                                                  ai["plant"], p, a, rho, dt, r)
+    d, drive_out = sv["drive"], ca.MX.zeros(len(signals.DRIVE_OUT))
+    if drive:
+        xn, d, drift, (_, T, flap, f_load, len_err, power), drive_out = drive_plant_step(
+            first_f, rest_f, x, u, u_prev, ai["plant"], p, a, rho, dt, d)
+    else:
+        xn, r, drift, (_, T, flap, f_load, len_err, power) = plant_step(first_f, rest_f, dynamic, x, u, u_prev,
+                                                                      ai["plant"], p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(cmd)["yc"]
-    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r, *([cs_next] if own else []))
+    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r, d, *([cs_next] if own else []))
     out = ca.vertcat(u, u_in, u_out, dd, T, flap, y, ydot, v, fstar, f_load, len_err, sat,
-                     ca.reshape(D, -1, 1), power, drift)
+                     ca.reshape(D, -1, 1), power, drift, drive_out)
     return ca.Function(name, ins, [s_next, out], names, ["s_next", "out"])
 
 
@@ -419,7 +511,8 @@ def step_parts(structure: Structure) -> compiled.Parts:
     return compiled.Parts([lambda: control_law(structure, name=f"{name}_law"),
                            lambda: plant_first_stage(structure, name=f"{name}_first"),
                            lambda: plant_rest(structure, name=f"{name}_rest")],
-                          lambda parts: _join(*parts, name, dynamic=structure.plant.dynamic, structure=structure))
+                          lambda parts: _join(*parts, name, dynamic=structure.plant.dynamic, structure=structure,
+                                              drive=structure.plant.drive))
 
 
 def hoist(f: ca.Function) -> tuple[ca.Function, ca.Function]:
@@ -461,7 +554,7 @@ def step_parts_hoisted(structure: Structure):
 
     def glue(cores):
         return _join(*cores, name, [int(f.size1_in(f.n_in() - 1)) for f in cores], dynamic=structure.plant.dynamic,
-                     structure=structure)
+                     structure=structure, drive=structure.plant.drive)
 
     def par() -> ca.Function:
         for b in builders:

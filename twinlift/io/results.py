@@ -42,13 +42,17 @@ OUTPUT_NAMES = signals.OUTPUTS
 FLAP_COLS = list(signals.FLAPPING)
 WIND_COLS = [f"wind_{c}_{n}" for n in (1, 2, 3, 4) for c in "uvw"]
 POWER_COLS = ["P_mr_1", "P_tr_1", "P_mr_2", "P_tr_2"]
+#: the drive train's columns (system.engines other than none; signals.DRIVE_OUT): the
+#: main-rotor speeds (rad/s) and the power available (hp)
+DRIVE_COLS = list(signals.DRIVE_OUT)
 #: the air point that stands for each body in the wind columns
 WIND_POINTS = ("fus_1", "fus_2", "bar", "load")
 
 
-@functools.lru_cache(maxsize=1)
-def columns() -> tuple:
-    """The series' column names, in order (timeseries.csv's header)."""
+@functools.lru_cache(maxsize=2)
+def columns(drive: bool = False) -> tuple:
+    """The series' column names, in order (timeseries.csv's header); drive: the plant has
+    the rotor speed as a state (structure.Plant.drive), whose DRIVE_COLS come last."""
     cols = ["t"] + STATE_COLS + ["T1", "T2", "T3", "T4"] + CONTROL_COLS + ["xbar_c", "ybar_c", "z4_c"]
     cols += [f"y_{n}" for n in OUTPUT_NAMES] + [f"yc_{n}" for n in OUTPUT_NAMES]
     cols += FLAP_COLS + [f"sas_{c}" for c in CONTROL_COLS] + [f"out_{c}" for c in CONTROL_COLS]
@@ -56,6 +60,8 @@ def columns() -> tuple:
     cols += ["sigma_min_D", "rank_D", "len_err_1", "len_err_2", "len_err_3", "len_err_4", "len_drift"]
     cols += [f"sat_{c}" for c in CONTROL_COLS]
     cols += WIND_COLS + POWER_COLS
+    if drive:
+        cols += DRIVE_COLS
     return tuple(cols)
 
 
@@ -98,6 +104,7 @@ def column_units() -> dict:
         u[n] = "ft/s (inertial, z down)"
     for n in POWER_COLS:
         u[n] = "hp"
+    u.update({"omega_mr_1": "rad/s", "omega_mr_2": "rad/s", "P_avail_1": "hp", "P_avail_2": "hp"})
     return u
 
 
@@ -106,9 +113,10 @@ def _angle_rows() -> np.ndarray:
     return np.array([_is_angle(n) or _is_rate(n) for n in STATE_COLS])
 
 
-def rows(t, X, out, yc, u_trim, m4, air) -> np.ndarray:
+def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False) -> np.ndarray:
     """The series' rows (K x ncols) of a chunk: times, states at each step's start, the
-    step outputs (split), commands, the plant's air input (AIR.size x K)."""
+    step outputs (split), commands, the plant's air input (AIR.size x K); drive: with the
+    drive train's columns (columns(drive))."""
     x = X[:signals.NX].copy()
     x[_angle_rows()] *= RAD2DEG
     ang = list(signals.OUTPUT_ANGLES)
@@ -123,8 +131,10 @@ def rows(t, X, out, yc, u_trim, m4, air) -> np.ndarray:
             (out["u_in"] - u_trim[:, None]) * RAD2DEG, out["u_out"] * RAD2DEG, F, F / m4,
             out["sigma_min"][None, :], out["rank_D"][None, :], out["length_error"],
             np.abs(out["drift"]).max(axis=0)[None, :], out["saturated"], wind, out["power"] / HP]
+    if drive:
+        cols.append(out["drive"])
     M = np.vstack(cols)
-    assert M.shape[0] == len(columns()), (M.shape, len(columns()))
+    assert M.shape[0] == len(columns(drive)), (M.shape, len(columns(drive)))
     return M.T
 
 
@@ -209,13 +219,13 @@ class CsvWriter:
     does a writer whose child cannot be started. Errors become OutputError.
     """
 
-    def __init__(self, path: Path, background: bool | None = None):
+    def __init__(self, path: Path, background: bool | None = None, names=None):
         self.path = Path(path)
         self.rows = 0
         self._proc = self._conn = None
         try:
             self.fh = open(self.path, "w")
-            self.fh.write(",".join(columns()) + "\n")
+            self.fh.write(",".join(columns() if names is None else names) + "\n")
         except OSError as exc:
             raise OutputError(f"{self.path}: cannot write it ({os_cause(exc)})") from None
         if background is None:
@@ -305,7 +315,7 @@ class CsvWriter:
 PANDAS_ATTRS = "PANDAS_ATTRS"
 
 
-def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None) -> Path:
+def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None, names=None) -> Path:
     """The series as Parquet (pyarrow), each column's unit in its field metadata and all of
     them in ``attrs["units"]`` of the DataFrame that ``pandas.read_parquet`` returns (the
     schema's PANDAS_ATTRS entry, which pandas writes and reads for ``df.attrs``);
@@ -313,9 +323,10 @@ def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None) ->
     import pyarrow as pa
     import pyarrow.parquet as pq
     units = column_units()
-    fields = [pa.field(n, pa.float64(), metadata={"unit": units[n]}) for n in columns()]
+    names = columns() if names is None else names
+    fields = [pa.field(n, pa.float64(), metadata={"unit": units[n]}) for n in names]
     meta = {k: json.dumps(v) for k, v in (metadata or {}).items()}
-    meta[PANDAS_ATTRS] = json.dumps({"units": {n: units[n] for n in columns()}})
+    meta[PANDAS_ATTRS] = json.dumps({"units": {n: units[n] for n in names}})
     schema = pa.schema(fields, metadata=meta)
     cols = np.asfortranarray(data)  # each column contiguous: pyarrow takes it without a strided copy
     table = pa.Table.from_arrays([pa.array(cols[:, k]) for k in range(cols.shape[1])], schema=schema)

@@ -15,6 +15,7 @@ Each field's name is the mission file's key and its values are the vocabulary's
 
     Structure.plant.cables       system.cables              (Eq. 29 for "elastic")
     Structure.plant.rotor_model  system.rotor_model
+    Structure.plant.engines      system.engines.model       (twinlift.model.drivetrain)
     Structure.plant.options      system.aero.uh60's model options (uh60.yaml ``option: true``)
     Structure.integrator         mission.integrator
     Structure.plant_flapping     mission.plant_flapping
@@ -37,7 +38,7 @@ from dataclasses import dataclass, field
 
 from .. import vocabulary
 from ..errors import ConfigError
-from ..vocabulary import Cables, ControllerRotor, Integrator, Outputs, PlantFlapping, RotorModel
+from ..vocabulary import Cables, ControllerRotor, Engines, Integrator, Outputs, PlantFlapping, RotorModel
 
 
 def _extra_fields(obj, skip: tuple) -> list[str]:
@@ -66,15 +67,25 @@ class Plant:
     functions built for this plant: the entries of an aerodynamic data vector at these
     places are then ignored (twinlift.model.system.check_options refuses a vector that
     disagrees). None (default): the options are run-time inputs like every other entry
-    (correct for any data, slower). A mission's plant has its options (:meth:`of`)."""
+    (correct for any data, slower). A mission's plant has its options (:meth:`of`).
+    engines: "none" (the paper's constant rotor speed) or "t700": each helicopter's
+    main-rotor speed a state, driven by two T700-GE-700s through a governor and the
+    shaft torque balance (twinlift.model.drivetrain; carried in the step's s as "drive");
+    with the quasi-steady rotor only."""
 
     cables: Cables = "inelastic"
     rotor_model: RotorModel = "quasi_steady"
     options: tuple | None = None
+    engines: Engines = "none"
 
     def __post_init__(self):
         vocabulary.check("cables", self.cables, vocabulary.CABLES)
         vocabulary.check("rotor_model", self.rotor_model, vocabulary.ROTOR_MODELS)
+        vocabulary.check("engines", self.engines, vocabulary.ENGINES)
+        if self.engines != "none" and self.rotor_model == "dynamic":
+            raise ConfigError("system.engines.model: the rotor-speed state is built for the quasi-steady rotor "
+                              "(system.rotor_model: quasi_steady); with system.rotor_model: dynamic use "
+                              "system.engines.model: none")
         if self.options is not None:
             known = vocabulary.model_options()
             try:
@@ -90,14 +101,19 @@ class Plant:
             object.__setattr__(self, "options", tuple(sorted(opts, key=lambda o: known.index(o[0]))))
 
     @classmethod
-    def of(cls, cables: str, a, rotor_model: str = "quasi_steady") -> "Plant":
+    def of(cls, cables: str, a, rotor_model: str = "quasi_steady", engines: str = "none") -> "Plant":
         """The plant with the model options of the aerodynamic data vector `a` (system.AERO)."""
         from .system import options_of  # the data vector's layout is the system's
-        return cls(cables, rotor_model, options_of(a))
+        return cls(cables, rotor_model, options_of(a), engines)
 
     @property
     def dynamic(self) -> bool:
         return self.rotor_model == "dynamic"
+
+    @property
+    def drive(self) -> bool:
+        """True when the rotor speed is a state (engines other than "none")."""
+        return self.engines != "none"
 
     def key(self) -> str:
         """The compile cache's key of the functions built for this plant: ``cables=...``, then

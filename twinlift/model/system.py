@@ -33,7 +33,7 @@ import functools
 import casadi as ca
 import numpy as np
 
-from . import equations, params as mb_params
+from . import drivetrain, equations, params as mb_params
 from .. import signals
 from ..aero import bar, load, uh60
 
@@ -125,11 +125,18 @@ def _body_motion(x, n: int):
     return R, ca.mtimes(R.T, x2[6 * n:6 * n + 3]), x2[6 * n + 3:6 * n + 6]
 
 
-def wrench_expr(x, u, z, a, rho, air, harmonics=None):
+def _at_speed(P_heli, omega, n: int):
+    """Helicopter n's UH-60 data: P_heli, or with its main rotor at omega[n] (the drive
+    train's state, twinlift.model.drivetrain) when omega is given."""
+    return P_heli if omega is None else drivetrain.at_speed(P_heli, omega[n])
+
+
+def wrench_expr(x, u, z, a, rho, air, harmonics=None, omega=None):
     """(w (24), power (4)): the aerodynamic force (inertial axes) and moment (body axes) at
     each c.g. for the rotor states z, and the main- and tail-rotor shaft powers of both
     helicopters (ft lb/s). harmonics: (lambda_1s, lambda_1c) of each main rotor (4) when
-    its inflow is dynamic (rotor_dynamics_expr)."""
+    its inflow is dynamic (rotor_dynamics_expr); omega: each helicopter's main-rotor speed
+    (2, rad/s) when it is a state (else the data's mr_omega)."""
     P_heli, P_load, P_bar = aero_tables(a)
     parts, power = [], []
     for n in range(4):
@@ -138,7 +145,7 @@ def wrench_expr(x, u, z, a, rho, air, harmonics=None):
             wind = _helicopter_air(n, air, R)
             zn, un = z[NZ * n:NZ * (n + 1)], u[4 * n:4 * n + 4]
             hm = None if harmonics is None else (harmonics[2 * n], harmonics[2 * n + 1])
-            F, M, p_mr, p_tr = uh60.wrench_and_power(vb, om, un, zn, P_heli, rho, wind, hm)
+            F, M, p_mr, p_tr = uh60.wrench_and_power(vb, om, un, zn, _at_speed(P_heli, omega, n), rho, wind, hm)
             power += [p_mr, p_tr]
         elif n == 2:
             F, M = bar.force(vb - ca.mtimes(R.T, air[signals.air_point("bar")]), P_bar, rho), ca.SX.zeros(3)
@@ -148,18 +155,21 @@ def wrench_expr(x, u, z, a, rho, air, harmonics=None):
     return ca.vertcat(*parts), ca.vertcat(*power)
 
 
-def _helicopters(x, u, a, air):
+def _helicopters(x, u, a, air, omega=None):
     """For each helicopter n = 0, 1: (its body-axis c.g. velocity, body rates, controls, the
-    UH-60 data of `a`, the body-axis air velocities at its five points)."""
+    UH-60 data of `a` (at its rotor speed omega[n] when given), the body-axis air velocities
+    at its five points)."""
     P_heli = aero_tables(a)[0]
     for n in range(2):
         R, vb, om = _body_motion(x, n)
-        yield vb, om, u[4 * n:4 * n + 4], P_heli, _helicopter_air(n, air, R)
+        yield vb, om, u[4 * n:4 * n + 4], _at_speed(P_heli, omega, n), _helicopter_air(n, air, R)
 
 
-def rotor_state_expr(x, u, a, rho, air):
-    """z (2 NZ): rotor state of both helicopters for the controls u (Eq. 39/41)."""
-    return ca.vertcat(*[uh60.rotor_state(vb, om, un, P, rho, w) for vb, om, un, P, w in _helicopters(x, u, a, air)])
+def rotor_state_expr(x, u, a, rho, air, omega=None):
+    """z (2 NZ): rotor state of both helicopters for the controls u (Eq. 39/41); omega: the
+    main-rotor speeds (2, rad/s) when they are states."""
+    return ca.vertcat(*[uh60.rotor_state(vb, om, un, P, rho, w)
+                        for vb, om, un, P, w in _helicopters(x, u, a, air, omega)])
 
 
 def rotor_dynamics_expr(x, u, r, a, rho, air):
@@ -256,6 +266,21 @@ class _Functions:
         return ca.Function("affine_qs", [x, u, p, a, rho, air], [M, r_qs0, S_qs],
                            ["x", "u0", "p", "a", "rho", "air"], ["M", "r", "S"])
 
+    def _rotor_state_om(self):
+        x, u, _, _, a, rho, air = _symbols()
+        om = ca.SX.sym("omega", 2)
+        z = rotor_state_expr(x, u, fold_options(self.plant, a), rho, air, om)
+        return ca.Function("rotor_state_om", [x, u, om, a, rho, air], [z],
+                           ["x", "u", "omega", "a", "rho", "air"], ["z"])
+
+    def _accel_om(self):
+        x, u, z, p, a, rho, air = _symbols()
+        om = ca.SX.sym("omega", 2)
+        w, power = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air, omega=om)
+        x2dot, T = equations.accelerations(x, w, p, self.plant.cables)
+        return ca.Function("accel_om", [x, u, z, om, p, a, rho, air], [x2dot, T, w, power],
+                           ["x", "u", "z", "omega", "p", "a", "rho", "air"], ["x2dot", "T", "w", "power"])
+
     def _accel(self):
         x, u, z, p, a, rho, air = _symbols()
         w, _ = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air)
@@ -288,6 +313,8 @@ def functions(structure) -> _Functions:
     rotor_dynamics (x, u, r, a, rho, air) -> (r_dot, z, harmonics)   the dynamic rotors
     rotor_rest  (x, u, a, rho, air) -> r                 their states at rest
     accel_h     (x, u, z, harmonics, p, a, rho, air) -> (x2dot, T, w, power)   with inflow harmonics
+    rotor_state_om (x, u, omega, a, rho, air) -> z       at the main-rotor speeds omega (2, rad/s)
+    accel_om    (x, u, z, omega, p, a, rho, air) -> (x2dot, T, w, power)   at those speeds
     """
     return _plant_functions(getattr(structure, "plant", structure))
 
