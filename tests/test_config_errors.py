@@ -37,7 +37,20 @@ CASES = [
      f"{F}: sytem: unknown key (did you mean 'system'?); valid keys here: system, trim, atmosphere, mission, output"),
     ("unknown-system", "system:\n  cabels: elastic\n", [],
      f"{F}: system.cabels: unknown key (did you mean 'cables'?); valid keys here: cables, "
-     "rotor_model, air_density_slug_ft3, parameters, aero, sas, limits_deg"),
+     "rotor_model, engines, air_density_slug_ft3, parameters, aero, sas, limits_deg"),
+    # ---- system.engines (issue 30)
+    ("engines-model", "system:\n  engines: {model: t701}\n", [],
+     f"{F}: system.engines.model: expected one of 'none' or 't700', got 't701'"),
+    ("engines-dynamic", "system:\n  rotor_model: dynamic\n  engines: {model: t700}\n", [],
+     f"{F}: system.engines.model: expected none with system.rotor_model: dynamic (the rotor-speed state is "
+     "built for the quasi-steady rotor), got t700"),
+    ("engines-key", "system:\n  engines: {modle: t700}\n", [],
+     f"{F}: system.engines.modle: unknown key (did you mean 'model'?); valid keys here: model"),
+    ("engines-scalar", "", ["system.engines=t700"],
+     "twinlift-sim: mission.yaml (--set system.engines=t700): system.engines: expected a mapping (key: value), "
+     "got 't700'"),
+    ("rotor-speed-fraction", "mission:\n  failure: {min_rotor_speed_fraction: 1.5}\n", [],
+     f"{F}: mission.failure.min_rotor_speed_fraction: expected a number < 1, got 1.5"),
     ("rotor-model", "system:\n  rotor_model: dynamical\n", [],
      f"{F}: system.rotor_model: expected one of 'quasi_steady' or 'dynamic', got 'dynamical'"),
     ("flapping-of-the-dynamic-rotor", "system:\n  rotor_model: dynamic\n", ["mission.plant_flapping=physical"],
@@ -67,7 +80,7 @@ CASES = [
     ("unknown-failure", "mission:\n  failure: {max_lenght_error_ft: 1.0e-3}\n", [],
      f"{F}: mission.failure.max_lenght_error_ft: unknown key (did you mean 'max_length_error_ft'?); "
      "valid keys here: max_length_error_ft, max_saturation_s, min_singular_value, max_attitude_deg, "
-     "max_airspeed_kt, min_tension_lb, max_heading_error_deg, max_power_hp, min_trim_margin_deg"),
+     "max_airspeed_kt, min_tension_lb, max_heading_error_deg, max_power_hp, min_rotor_speed_fraction, min_trim_margin_deg"),
     ("unknown-trim", "trim:\n  load_heigth_ft: 3\n", [],
      f"{F}: trim.load_heigth_ft: unknown key (did you mean 'load_height_ft'?); valid keys here: "
      "load_position_ft, load_height_ft, bar_heading_deg, airspeed_kt, track_deg, formation_heading_deg"),
@@ -353,7 +366,7 @@ def test_the_documented_choices_of_each_key_are_the_ones_accepted():
                                                         (ROOT / "docs" / "mission.md").read_text(), re.M)}
     checked = 0
     for section, model in (("system", schema.System), ("atmosphere", schema.Atmosphere),
-                           ("mission", schema.FlightPlan)):
+                           ("mission", schema.FlightPlan), ("system.engines", schema.EngineSystem)):
         for name, field in model.model_fields.items():
             if typing.get_origin(field.annotation) is not typing.Literal:
                 continue
