@@ -174,10 +174,39 @@ def test_paper_mission_with_t700_stops_on_rotor_speed_and_light_load_holds(tmp_p
     assert run.flight.failure is not None and run.flight.failure.kind == FailureKind.ROTOR_SPEED
     om = run.series["omega_mr_1"].to_numpy()
     assert om[-1] < 0.9 * 27.0 and np.all(np.diff(om[:40]) < 0)
-    assert run.series["t"].iloc[-1] < 5.0
+    assert 1.1 < run.series["t"].iloc[-1] < 1.4  # docs/engines.md: t = 1.225 s
     light = m.with_overrides({"m4": 250.0}).run()
     assert light.complete
     s = light.series
     for n in (1, 2):
-        assert np.abs(s[f"omega_mr_{n}"] / 27.0 - 1).max() < 0.01
+        assert np.abs(s[f"omega_mr_{n}"] / 27.0 - 1).max() < 1e-4  # 0.0035 % (docs/engines.md); asked: 1 %
         assert (s[f"P_avail_{n}"] == 2828.0).all()
+
+
+def test_the_rotor_speed_check_stops_below_its_fraction_and_names_when():
+    """The monitor's rotor_speed check on a hand-made chunk: nothing without engines; with
+    them, the first step below failure.min_rotor_speed_fraction of mr_omega stops it."""
+    from types import SimpleNamespace
+
+    from twinlift.config.schema import Failure
+    from twinlift.flight.monitor import Monitor
+    from twinlift.model import system
+    n = 10
+    for engines in ("none", "t700"):
+        setup = SimpleNamespace(cfg=SimpleNamespace(mission=SimpleNamespace(failure=Failure())),
+                                gains={"K_P": np.ones(signals.NY)}, trim=SimpleNamespace(x=np.zeros(signals.NX)),
+                                structure=Structure(Plant(engines=engines)), dt=0.0125,
+                                plant_aero=system.aero_vector())
+        om = np.full((2, n), 27.0)
+        om[1, 6:] = 27.0 * 0.899
+        om[1, 5] = 27.0 * 0.901
+        out = {"u": np.zeros((signals.NU, n)), "sigma_min": np.ones(n), "length_error": np.zeros((4, n)),
+               "T": np.full((4, n), 5000.0), "power": np.full((4, n), 550.0 * 100),
+               "saturated": np.zeros((signals.NU, n)), "drive": np.vstack([om, np.full((2, n), 2828.0)])}
+        k, cause, kind = Monitor(setup).check(np.arange(n) * 0.0125, np.zeros((signals.NX, n)), out,
+                                              np.zeros((signals.NY, n)))
+        if engines == "none":
+            assert k is None
+        else:
+            assert (k, kind) == (6, "rotor_speed")
+            assert cause.startswith("helicopter 2's main rotor at 24.3 rad/s, 89.9 % of nominal (27 rad/s)")

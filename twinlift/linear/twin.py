@@ -659,6 +659,10 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     u_prev see them), as the "outer" loop of linearize does."""
     op = operating_point(setup)
     st = setup.stepper
+    if st.structure.plant.drive:
+        from ..errors import ConfigError
+        raise ConfigError("linearize_step: the rotor-speed states of system.engines are not linearized here; "
+                          "use system.engines.model: none")
     parts = simulate.step_parts(st.structure)
     law_f, first_f, rest_f = parts.functions()
     s = ca.MX.sym("s", simulate.NS)
@@ -682,7 +686,7 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     xn, rn, _, (_, T, *_) = simulate.plant_step(first_f, rest_f, st.structure.plant.dynamic, x, u, u_prev, ai["plant"],
                                                 p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(op.cmd)["yc"]
-    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), rn)
+    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), rn, sv["drive"])  # no drive train here: carried
     out = ca.vertcat(y, T)
     F = ca.Function("dstep", [s, d], [ca.jacobian(s_next, s), ca.jacobian(s_next, d),
                                       ca.jacobian(out, s), ca.jacobian(out, d)])
