@@ -178,6 +178,11 @@ def test_paper_mission_with_t700_stops_on_rotor_speed_and_light_load_holds(tmp_p
     light = m.with_overrides({"m4": 250.0}).run()
     assert light.complete
     s = light.series
+    assert s.attrs["units"]["omega_mr_1"] == "rad/s" and s.attrs["units"]["P_avail_2"] == "hp"
+    light.save(tmp_path / "light", figures=False)
+    import pandas as pd
+    assert pd.read_parquet(tmp_path / "light" / "timeseries.parquet").attrs["units"] == s.attrs["units"]
+    assert list(pd.read_csv(tmp_path / "light" / "timeseries.csv", nrows=1).columns)[-4:] == list(signals.DRIVE_OUT)
     for n in (1, 2):
         assert np.abs(s[f"omega_mr_{n}"] / 27.0 - 1).max() < 1e-4  # 0.0035 % (docs/engines.md); asked: 1 %
         assert (s[f"P_avail_{n}"] == 2828.0).all()

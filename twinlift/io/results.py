@@ -74,9 +74,9 @@ def _is_rate(name: str) -> bool:
     return name[:1] in "pqr" and name[1:].isdigit()
 
 
-@functools.lru_cache(maxsize=1)
-def column_units() -> dict:
-    """{column: unit} of the series (also the Parquet column metadata)."""
+@functools.lru_cache(maxsize=2)
+def column_units(drive: bool = False) -> dict:
+    """{column: unit} of the series of columns(drive) (also the Parquet column metadata)."""
     u = {"t": "s"}
     for n in STATE_COLS:
         u[n] = "deg" if _is_angle(n) else "deg/s" if _is_rate(n) else "ft/s" if n.startswith(("xd", "yd", "zd")) \
@@ -104,7 +104,8 @@ def column_units() -> dict:
         u[n] = "ft/s (inertial, z down)"
     for n in POWER_COLS:
         u[n] = "hp"
-    u.update({"omega_mr_1": "rad/s", "omega_mr_2": "rad/s", "P_avail_1": "hp", "P_avail_2": "hp"})
+    if drive:
+        u.update({"omega_mr_1": "rad/s", "omega_mr_2": "rad/s", "P_avail_1": "hp", "P_avail_2": "hp"})
     return u
 
 
@@ -322,8 +323,8 @@ def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None, na
     ``metadata``: more schema entries (JSON), e.g. ``{"twinlift": {...}}``."""
     import pyarrow as pa
     import pyarrow.parquet as pq
-    units = column_units()
     names = columns() if names is None else names
+    units = column_units(DRIVE_COLS[0] in names)
     fields = [pa.field(n, pa.float64(), metadata={"unit": units[n]}) for n in names]
     meta = {k: json.dumps(v) for k, v in (metadata or {}).items()}
     meta[PANDAS_ATTRS] = json.dumps({"units": {n: units[n] for n in names}})
@@ -390,5 +391,5 @@ def read_series(folder):
         df = pd.read_csv(csv_path)
     else:
         raise FileNotFoundError(f"{folder}: no timeseries.parquet or timeseries.csv")
-    df.attrs["units"] = {k: v for k, v in column_units().items() if k in df.columns}
+    df.attrs["units"] = {k: v for k, v in column_units(True).items() if k in df.columns}
     return df
