@@ -10,18 +10,19 @@ The workflow, from Python::
     run.series               # pandas DataFrame, the columns of timeseries.csv (units in .attrs)
     run.summary              # the scorecard: the paper's claims, the project's checks, metrics
     run.save("results/x")    # CSV, Parquet, trim.json, summary.json, the paper's Figs. 5-12
+    res = tl.optimize("examples/optimize_move.yaml", out="results/opt")   # the fastest move (docs/optimize.md)
 
 Errors: every error twinlift raises on purpose is a TwinliftError with a one-line message
-and the exit code the command-line tools use: ConfigError (2), TrimError (3), RunFailure
-(4), OutputError (5), InstallationError (6).
+and the exit code the command-line tools use: ConfigError (2), TrimError (3),
+InfeasibleError (3), RunFailure (4), OutputError (5), InstallationError (6).
 
 Units inside the package are the paper's: ft, slug, s, lb, rad; z points down. Degrees,
 knots and height-up appear only at the user's edge (mission files, CLI output, CSV, plots).
 """
 
 from . import _legacy
-from .errors import (ConfigError, InstallationError, Interrupted, OutputError, RunFailure, TrimError,
-                     TwinliftError, UnknownNameError)
+from .errors import (ConfigError, InfeasibleError, InstallationError, Interrupted, OutputError, RunFailure,
+                     TrimError, TwinliftError, UnknownNameError)
 from .version import __version__
 
 _legacy.install()  # the flat layout's documented import paths (twinlift.params, ...)
@@ -37,10 +38,13 @@ def __getattr__(name):
     if name == "Run":
         from .flight.run import Run
         return Run
+    if name == "optimize":
+        from .optimal import optimize
+        return optimize
     raise AttributeError(f"module 'twinlift' has no attribute {name!r}")
 
-__all__ = ["Mission", "Run", "TwinliftError", "ConfigError", "TrimError", "RunFailure", "OutputError",
-           "InstallationError", "Interrupted", "UnknownNameError", "load", "__version__"]
+__all__ = ["Mission", "Run", "optimize", "TwinliftError", "ConfigError", "TrimError", "InfeasibleError",
+           "RunFailure", "OutputError", "InstallationError", "Interrupted", "UnknownNameError", "load", "__version__"]
 
 
 def load(path, overrides=None):

@@ -11,6 +11,7 @@ code  class                   meaning
 1     (anything else)         an internal error: a bug in twinlift (``--debug``)
 2     ConfigError             a mission file, override or argument is not valid
 3     TrimError               no trim: no convergence, or controls beyond limits
+3     InfeasibleError         an optimal-control problem without a solution (twinlift.optimize)
 4     RunFailure              the run left the conditions it is valid for
 5     OutputError             results cannot be written (disk full, read-only, locked)
 6     InstallationError       generated/ or the compile cache cannot be used
@@ -121,6 +122,14 @@ class FailureKind(str, enum.Enum):
 
     __str__ = str.__str__            # "rank", not "FailureKind.RANK" (Python 3.10 to 3.12 alike)
     __format__ = str.__format__
+
+
+class InfeasibleError(TwinliftError, RuntimeError):
+    """An optimal-control problem has no solution within its constraints (exit status 3,
+    like a trim that fails): the message names IPOPT's status and the constraint that binds
+    (twinlift.optimize)."""
+
+    exit_code = 3
 
 
 class RunFailure(TwinliftError, RuntimeError):

@@ -38,6 +38,10 @@ words (tests/test_structure.py checks both).
 
 3. **The multibody parameters' plausible ranges** (:data:`PARAM_RANGES`, :func:`param_rule`,
    :func:`param_range_text`), used by the schema and by ``twinlift.model.params.check``.
+
+4. **The columns of a commands file** (``mission.commands``; :data:`COMMAND_CHANNEL_KEYS`,
+   :data:`COMMAND_RATE_KEYS`, :data:`COMMAND_COLUMN_KEYS`), which the schema checks and
+   twinlift.control.command_table reads.
 """
 
 from __future__ import annotations
@@ -153,3 +157,16 @@ def param_rule(name: str) -> tuple:
 def param_range_text(name: str) -> str:
     lo, hi, what = param_rule(name)
     return f"expected a number from {lo:g} to {hi:g} ({what})"
+
+
+# ------------------------------------------------------------------ 4. a commands file's columns
+
+#: mission.commands' channel keys: {key: (command channel, the file's unit)}, each a change
+#: from the trim like a segment's target (height up; heading: the formation's)
+COMMAND_CHANNEL_KEYS = {"xbar_ft": ("xbar", "ft"), "ybar_ft": ("ybar", "ft"), "height_ft": ("height", "ft"),
+                        "heading_deg": ("heading", "deg")}
+#: the optional rate keys of each channel: (first, second derivative), given both or neither
+COMMAND_RATE_KEYS = {"xbar_ft": ("xbar_fps", "xbar_fps2"), "ybar_ft": ("ybar_fps", "ybar_fps2"),
+                     "height_ft": ("height_fps", "height_fps2"), "heading_deg": ("heading_dps", "heading_dps2")}
+#: every key a commands file's ``columns`` may have
+COMMAND_COLUMN_KEYS = tuple(COMMAND_CHANNEL_KEYS) + tuple(k for pair in COMMAND_RATE_KEYS.values() for k in pair)

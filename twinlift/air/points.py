@@ -29,7 +29,6 @@ import math
 
 import numpy as np
 
-from ..control import commands
 from .. import config, signals
 from ..model import system
 from ..aero import frames as fr
@@ -183,7 +182,7 @@ class Provider:
         """(N, 3) commanded displacement of the formation from its trim position (ft, z down)."""
         d = np.zeros((np.size(t), 3))
         for k, ch in enumerate(signals.CHANNELS):
-            disp = commands.channel_commands(t, self.segments, ch)[0]
+            disp = self.gen.channel(t, ch)[0]
             if ch == "height":
                 d[:, 2] -= disp
             else:

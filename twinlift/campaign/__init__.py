@@ -195,7 +195,8 @@ class Campaign:
         """The base mission (twinlift.Mission), without the campaign's overrides."""
         if self._base is None:
             from ..flight.mission import Mission
-            self._base = Mission.from_dict(self.mission_document(), str(self.mission_path))
+            self._base = Mission.from_dict(self.mission_document(), str(self.mission_path),
+                                           base_dir=Path(self.mission_path).parent)
         return self._base
 
     @property

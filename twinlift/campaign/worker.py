@@ -89,7 +89,7 @@ def base_mission(doc: dict, source: str, key: str | None = None):
         if m is not None:
             _bases.move_to_end(key)
             return m
-    m = Mission.from_dict(doc, source)
+    m = Mission.from_dict(doc, source, base_dir=Path(source).parent)  # mission.commands.file is relative to it
     with _lock:
         _bases[key] = m
         while len(_bases) > MAX_BASES:

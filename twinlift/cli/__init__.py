@@ -12,5 +12,6 @@ TOOLS = {
     "view": ("twinlift.cli.view", "see a run fly: one HTML page, or a GIF/MP4"),
     "campaign": ("twinlift.cli.campaign", "Monte Carlo samples or an envelope sweep of a mission (Dask)"),
     "modes": ("twinlift.cli.modes", "the modes of the linear model about a mission's trim"),
+    "optimize": ("twinlift.cli.optimize", "the fastest move within limits (trajectory optimization) and a mission flying it"),
     "equations": ("twinlift.cli.equations", "print a group of the derived equations (LaTeX)"),
 }

@@ -41,7 +41,7 @@ NOT_IN_FUNCTIONS = {"cli", "config", "campaign", "data", "io", "analysis", "line
                     "model/params.py", "aero/ratings.py", "air/atmosphere.py", "air/points.py", "air/dryden_field.py",
                     "control/commands.py", "control/routes.py", "control/sas_gains.py", "control/gains.py",
                     "flight/trim.py", "flight/settle.py", "flight/trim_single.py", "flight/mission.py",
-                    "flight/monitor.py", "flight/fly.py", "flight/run.py"}
+                    "flight/monitor.py", "flight/fly.py", "flight/run.py", "control/command_table.py", "optimal"}
 #: never part of a key, even with everything=True: data shipped inside the package
 DATA_PACKAGES = {"generated", "examples"}
 #: the package whose tables' entry names and order are a layout (model.system.AERO)

@@ -406,6 +406,54 @@ class Route(_Strict):
     waypoints: list[Waypoint] = Field(min_length=1, max_length=MAX_SEGMENTS)
 
 
+class CommandsFile(_Strict):
+    """A command history from a file (twinlift.control.command_table; docs/mission.md): a CSV
+    or Parquet table, relative to the mission file, with a time column (s) and columns of the
+    channels' changes from the trim, optionally with their rates. columns: {channel key: the
+    file's column, or null for a column of the key's name}; channel keys xbar_ft, ybar_ft,
+    height_ft (up), heading_deg (the formation's), rate keys xbar_fps and xbar_fps2 etc.
+    (given in pairs; twinlift.vocabulary.COMMAND_COLUMN_KEYS). ends: the spline's end
+    conditions for a channel given without rates, "rest" (zero rate at the first and last
+    rows) or "not-a-knot". A channel from the file has no segments (and, for xbar, ybar and
+    heading, no route); the other channels may."""
+
+    file: str = Field(min_length=1, max_length=MAX_STRING)
+    time_column: str = Field("t_s", min_length=1, max_length=MAX_STRING)
+    columns: dict[str, Optional[Annotated[str, Field(min_length=1, max_length=MAX_STRING)]]] = Field(
+        min_length=1, max_length=64)
+    ends: Literal["rest", "not-a-knot"] = "rest"
+
+    @field_validator("columns")
+    @classmethod
+    def _keys(cls, v):
+        keys, rates = vocabulary.COMMAND_COLUMN_KEYS, vocabulary.COMMAND_RATE_KEYS
+        channels = tuple(vocabulary.COMMAND_CHANNEL_KEYS)
+        for k in v:
+            if k not in keys:
+                raise At((k,), f"expected a channel key ({', '.join(channels)}) or a rate key "
+                               f"(xbar_fps, xbar_fps2, ...){suggest(k, keys)}, got {show(k)}")
+        if not any(k in channels for k in v):
+            raise ValueError(f"expected at least one channel key ({', '.join(channels)}), got only rates")
+        for ch, (r1, r2) in rates.items():
+            given = [r for r in (r1, r2) if r in v]
+            if given and ch not in v:
+                raise At((given[0],), f"expected the channel {ch} with its rate {given[0]}, got the rate alone")
+            if len(given) == 1:
+                other = r2 if given[0] == r1 else r1
+                raise At((given[0],), f"expected both rates {r1} and {r2} of {ch} (or neither), got {given[0]} "
+                                      f"without {other}")
+        return v
+
+    def mapping(self) -> dict:
+        """{key: the file's column}."""
+        return {k: (k if c is None else c) for k, c in self.columns.items()}
+
+    def channels(self) -> tuple:
+        """The command channels the file gives (xbar, ybar, height, heading)."""
+        return tuple(vocabulary.COMMAND_CHANNEL_KEYS[k][0] for k in self.columns
+                     if k in vocabulary.COMMAND_CHANNEL_KEYS)
+
+
 class Heading(_Strict):
     """How the helicopters' heading commands are made (psi1_c, psi2_c of Eq. 50).
 
@@ -576,6 +624,8 @@ class FlightPlan(_Strict):
     controller_model_parameters: dict[str, Number] = Field(default_factory=dict)
     segments: list[Segment] = Field(default_factory=list, max_length=MAX_SEGMENTS)
     route: Optional[Route] = None
+    #: a command history from a file (control.command_table), alone or beside segments
+    commands: Optional[CommandsFile] = None
     heading: Heading = Field(default_factory=Heading)
     swing_damping: SwingDamping = Field(default_factory=SwingDamping)
     failure: Failure = Field(default_factory=Failure)
@@ -597,6 +647,15 @@ class FlightPlan(_Strict):
         if self.route is not None and any(g.channel != "height" for g in self.segments):
             raise At(("route",), "expected either a route or xbar/ybar/heading segments, not both "
                                  "(height segments, a lift before the route, may stay)")
+        if self.commands is not None:
+            from_file = self.commands.channels()
+            for k, s in enumerate(self.segments):
+                if s.channel in from_file:
+                    raise At(("segments", k), f"expected no {s.channel!r} segment: mission.commands gives that "
+                                              f"channel (a channel comes from segments or from the file, not both)")
+            if self.route is not None and any(ch != "height" for ch in from_file):
+                raise At(("route",), "expected no route with mission.commands giving xbar, ybar or heading "
+                                     "(the route makes those channels)")
         last: dict[str, tuple[int, Segment]] = {}
         for k, s in enumerate(self.segments):
             end = s.start_s + s.duration_s

@@ -103,7 +103,9 @@ class Commands:
     """The command generator of a run: (yc, yc', yc'') chunk by chunk (Eqs. 58, 60-62).
 
     Channels: xbar, ybar, the load height (quintic segments, plus the trim's steady
-    velocity) and the formation's heading (quintic segments of psi_f, rad): the formation
+    velocity) and the formation's heading (quintic segments of psi_f, rad), each plus a
+    command table's history (mission.commands; twinlift.control.command_table) when there is
+    one: the formation
     turns about its centre, so the separation commands (dx, dy) and the load's offset
     (x4 - xbar, y4 - ybar) are their trim values rotated by psi_f (with the rotation's rates).
 
@@ -115,8 +117,9 @@ class Commands:
     second-order filter with a rate limit, carried across chunks: no steps in psi_c.
     """
 
-    def __init__(self, segments, y_trim, velocity=None, heading=None, dt: float = 0.0125):
+    def __init__(self, segments, y_trim, velocity=None, heading=None, dt: float = 0.0125, table=None):
         self.segments = list(segments)
+        self.table = table  # a control.command_table.CommandTable (mission.commands) or None
         self.y_trim = np.asarray(y_trim, float)
         self.velocity = None if velocity is None or not np.any(velocity[:2]) else np.asarray(velocity, float)
         self.heading = heading if heading is not None and heading.policy != "paper" else None
@@ -125,9 +128,17 @@ class Commands:
         psi0 = self.y_trim[list(HEADINGS)]
         self._filter = [np.array([psi0[i], 0.0]) for i in range(2)]  # (psi, psi') per helicopter
 
+    def channel(self, t, channel):
+        """(change, rate, acceleration, jerk) of a channel at times t: its segments' and, with
+        a command table, the table's (ft or rad)."""
+        out = channel_commands(t, self.segments, channel)
+        if self.table is not None and channel in self.table.channels:
+            out = [a + b for a, b in zip(out, self.table.channel(t, channel))]
+        return out
+
     def formation_heading(self, t):
         """(psi_f, psi_f', psi_f'') of the heading channel (rad)."""
-        d, v, a, _ = channel_commands(t, self.segments, "heading")
+        d, v, a, _ = self.channel(t, "heading")
         return d, v, a
 
     def _translation(self, t):
@@ -141,7 +152,7 @@ class Commands:
         ycdd = np.zeros((14, n))
         jerk = {}
         for ch in CHANNELS:
-            d, v, a, jerk[ch] = channel_commands(t, self.segments, ch)
+            d, v, a, jerk[ch] = self.channel(t, ch)
             k = CHANNEL_INDEX[ch]
             sign = -1.0 if ch == "height" else 1.0  # height up, z4 down
             yc[k] += sign * d

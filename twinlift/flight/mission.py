@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -47,7 +48,8 @@ class Mission:
     with z down.
     """
 
-    def __init__(self, cfg: config.MissionFile, source: str = "<mission>", document: dict | None = None):
+    def __init__(self, cfg: config.MissionFile, source: str = "<mission>", document: dict | None = None,
+                 base_dir=None):
         if not isinstance(cfg, config.MissionFile):
             raise TypeError(f"expected a twinlift.config.MissionFile, got {type(cfg).__name__} "
                             "(use Mission.from_yaml or Mission.from_dict)")
@@ -56,6 +58,9 @@ class Mission:
         self._document = document if document is not None else cfg.model_dump(mode="json")
         self._trim = None
         self._controller = _FROM_FILE    # with_controller's, else mission.controller's
+        #: the folder that files named in the mission (mission.commands.file) are relative to
+        self.base_dir = Path(base_dir) if base_dir is not None else Path.cwd()
+        self._table = self._read_table()
 
     # ------------------------------------------------------------ construction
     @classmethod
@@ -67,20 +72,23 @@ class Mission:
         line's ``--set m4=-1`` (the command-line tools)."""
         source = str(path)
         doc = config.document(path)
-        return cls._from_document(doc, source, overrides, given or config.Given("Mission.from_yaml(..., overrides={})"))
+        return cls._from_document(doc, source, overrides, given or config.Given("Mission.from_yaml(..., overrides={})"),
+                                  Path(path).parent)
 
     @classmethod
     def from_dict(cls, d: dict, source: str = "<dict>", overrides=None, *,
-                  given: config.Given | None = None) -> "Mission":
+                  given: config.Given | None = None, base_dir=None) -> "Mission":
         """A mission from a mapping with the mission file's sections (missing keys: defaults);
-        overrides and given as in from_yaml."""
+        overrides and given as in from_yaml; base_dir: the folder the files it names
+        (mission.commands.file) are relative to (default: the current one)."""
         if not isinstance(d, dict):
             raise ConfigError(f"{source}: expected a mapping with the sections {', '.join(config.TOP_KEYS)}, "
                               f"got {type(d).__name__}")
-        return cls._from_document(d, source, overrides, given or config.Given("Mission.from_dict(..., overrides={})"))
+        return cls._from_document(d, source, overrides, given or config.Given("Mission.from_dict(..., overrides={})"),
+                                  base_dir)
 
     @classmethod
-    def _from_document(cls, doc: dict, source: str, overrides, given: config.Given) -> "Mission":
+    def _from_document(cls, doc: dict, source: str, overrides, given: config.Given, base_dir=None) -> "Mission":
         if overrides is None:
             overrides = {}
         if isinstance(overrides, dict):
@@ -90,13 +98,14 @@ class Mission:
         else:
             raise ConfigError(f"{source}: overrides: expected a mapping {{name: value}} or a list of "
                               f"'name=value', got {type(overrides).__name__}")
-        return cls(config.parse(doc2, source, touched), source, doc2)
+        return cls(config.parse(doc2, source, touched), source, doc2, base_dir)
 
     def with_overrides(self, overrides, *, given: config.Given | None = None) -> "Mission":
         """A new, validated mission with overrides ({name: value} or ["name=value"]) applied;
         an error names an override as this call (``with_overrides({'m4': -1})``), or as
         `given` says (config.CLI: ``--set m4=-1``)."""
-        m = self._from_document(self._document, self.source, overrides, given or config.Given("with_overrides({})"))
+        m = self._from_document(self._document, self.source, overrides, given or config.Given("with_overrides({})"),
+                                self.base_dir)
         if self._controller is not _FROM_FILE and self._given_controller:
             m._controller, m._given_controller = self._controller, True
         return m
@@ -107,7 +116,7 @@ class Mission:
         """The same mission flown by another law: a twinlift.control.interface.Controller (a
         custom law: ``Controller(build, parameters={...})``), "lqr" or "paper"
         (docs/controllers.md). The mission file's mission.controller is then ignored."""
-        m = Mission(self.config, self.source, self._document)
+        m = Mission(self.config, self.source, self._document, self.base_dir)
         m._controller, m._given_controller = _resolve_controller(controller, self), True
         return m
 
@@ -119,6 +128,22 @@ class Mission:
         if self._controller is _FROM_FILE:
             self._controller = _file_controller(self)
         return self._controller
+
+    def _read_table(self):
+        """The command table of mission.commands (control.command_table), checked now, so a
+        bad file is refused before anything is trimmed or compiled; None without one."""
+        c = self.config.mission.commands
+        if c is None:
+            return None
+        from ..control.command_table import CommandTable
+        path = Path(c.file)
+        return CommandTable.read(path if path.is_absolute() else self.base_dir / path, c.time_column, c.mapping(),
+                                 c.ends, self.config.mission.end_time_s, self.source)
+
+    @property
+    def command_table(self):
+        """The mission's command table (control.command_table.CommandTable) or None."""
+        return self._table
 
     def to_dict(self) -> dict:
         """The resolved mission (every key, defaults filled in), in the file's units."""
@@ -245,7 +270,7 @@ class Mission:
                       control_vector=self.control_vector(tr) if ctl is None else self._law_vector(ctl, tr),
                       dt=m.time_step_s, segments=self.segments(), n_steps=m.n_steps(), y_trim=y_trim,
                       limits=self.limits, trim_seconds=trim_seconds, prepare_seconds=time.perf_counter() - t0)
-        setup.commands = commands.Commands(setup.segments, y_trim, tr.velocity, c.mission.heading, setup.dt)
+        setup.commands = setup.command_generator()
         from ..control.sensors import Sensors
         setup.sensors = Sensors.of(c)
         setup.air = air_data.provider(setup)
@@ -320,7 +345,8 @@ class Setup:
 
     def command_generator(self):
         """A fresh command generator (its heading filter starts at the trim)."""
-        return commands.Commands(self.segments, self.y_trim, self.trim.velocity, self.cfg.mission.heading, self.dt)
+        return commands.Commands(self.segments, self.y_trim, self.trim.velocity, self.cfg.mission.heading, self.dt,
+                                 table=self.mission.command_table)
 
     @property
     def cfg(self) -> config.MissionFile:
