@@ -34,6 +34,7 @@ initial_guess:
 solver:
   max_iterations: 1000             # IPOPT, per NLP
   tolerance: 1.0e-8                # IPOPT's tol
-  closed_loop_iterations: 30       # flights of stage 2 at most
+  closed_loop_iterations: 8        # flights of stage 2 at most (each 1-3 min on a shared 2-core machine;
+                                   # 30 shorten the move by about 2 s more: docs/optimize.md)
   time_tolerance_s: 0.05
   max_wall_s: 3600                 # refused before solving if the estimate is longer

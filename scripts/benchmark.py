@@ -25,6 +25,11 @@
            a 3,000-s flight at 60 kt: memory, grid, time to build and to read
   controllers  the laws of issue 28 (twinlift.control.interface) against the paper's, per
            step: the paper's law written as a custom law, examples/custom_law.py, kind lqr
+  optimize the optimizer (twinlift-optimize, docs/optimize.md): the closed loop's exact
+           Jacobians per point, stage 1 (minimum time on the trim's linear model, IPOPT) and,
+           in full mode, the whole of examples/optimize_move.yaml once (stage 2 flies the
+           closed loop up to 30 times), its wall time split by stage; quick: stage 1 on 10
+           intervals instead of 40, no stage 2
 --quick flies 10 s instead of 112 s, repeats twice, and skips cold, recipe and campaign.
 
 Methodology: the machine is shared and noisy, so every figure is the best of N runs
@@ -410,9 +415,61 @@ def section_controllers(args, R):
     R["controllers"] = {k: best(v) for k, v in times.items()}
 
 
+def section_optimize(args, R):
+    print("\n9. The optimizer (examples/optimize_move.yaml; docs/optimize.md)")
+    import numpy as np
+
+    from twinlift.flight.mission import Mission
+    from twinlift import signals
+    from twinlift.optimal import optimize, solve
+    from twinlift.optimal.closed_loop import ClosedLoop
+    from twinlift.optimal.profile import Profile
+    from twinlift.optimal.spec import Spec
+    spec_path = ROOT / "examples" / "optimize_move.yaml"
+    spec = Spec.from_yaml(spec_path)
+    t0 = time.perf_counter()
+    base = Mission.from_yaml(spec.mission_path())
+    targets = spec.config.move.channels()
+    cl = ClosedLoop(base, tuple(targets))
+    t_build = time.perf_counter() - t0
+    line("closed loop: trim and its CasADi function (with the Jacobian)", s(t_build))
+    K = 400
+    z0 = cl.trim_state()
+    X = np.repeat(z0[None, :signals.NX], K, 0)
+    args_j = (X, np.zeros((K, cl.ni)), np.repeat(cl.op.u0[None], K, 0), np.zeros((K, cl.nc)))
+    cl.jacobians(*args_j)  # the map's first call builds it
+    times = []
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        cl.jacobians(*args_j)
+        times.append(time.perf_counter() - t0)
+    line(f"exact Jacobians of the closed loop, {K} points", s(best(times)), f"{1e3 * best(times) / K:.2f} ms a point")
+    N = 10 if args.quick else spec.config.grid.intervals
+    sp = Spec.from_dict({**spec.to_dict(), "grid": {**spec.to_dict()["grid"], "intervals": N},
+                         "mission": str(spec.mission_path())}, str(spec_path))
+    lim = solve.limits(base, sp, cl, targets)
+    guess = Profile.quintic(targets, sp.config.initial_guess.duration_s, N)
+    prof, st = solve.stage1(sp, cl, lim, targets, guess, lambda _: None)
+    line(f"stage 1: minimum time on the trim's linear model, {N} intervals", s(st.wall_s),
+         f"IPOPT {st.status}, {st.iterations} iterations, T = {st.T:.2f} s")
+    R["optimize"] = {"closed_loop_build_s": t_build, "jacobian_s_per_point": best(times) / K,
+                     "stage1": {"intervals": N, "wall_s": st.wall_s, "iterations": st.iterations, "T_s": st.T}}
+    if args.quick:
+        return
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        res = optimize(spec, out=Path(d) / "out")
+        wall = time.perf_counter() - t0
+    w = res.summary["wall_time_s"]
+    line("twinlift-optimize examples/optimize_move.yaml, whole", s(wall),
+         f"move {res.move_time_s:.2f} s; " + ", ".join(f"{k} {v:.0f} s" for k, v in w.items() if k != "total"))
+    R["optimize"]["whole"] = {"wall_s": wall, "move_time_s": res.move_time_s, "stages_s": w}
+
+
 SECTIONS = {"paper": section_paper, "e2e": section_e2e, "cold": section_cold, "numbers": section_numbers,
             "recipe": section_recipe, "campaign": section_campaign, "plants": section_plants,
-            "turbulence": section_turbulence, "controllers": section_controllers}
+            "turbulence": section_turbulence, "controllers": section_controllers,
+            "optimize": section_optimize}
 QUICK_SKIP = {"cold", "recipe", "campaign"}
 
 

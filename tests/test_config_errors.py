@@ -296,7 +296,7 @@ def test_examples_load():
     """Every example mission file loads (campaign files are tested in test_campaign.py)."""
     from twinlift import config
     files = [p for p in sorted(Path(__file__).resolve().parents[1].glob("examples/*.yaml"))
-             if not p.name.startswith("campaign_")]
+             if not p.name.startswith(("campaign_", "optimize_"))]  # optimizer specs: tests/test_optimize.py
     assert len(files) >= 12
     for p in files:
         config.load(p)

@@ -129,7 +129,8 @@ EVERY_VALIDATOR = {
     "system": {"parameters": {"m4": 800.0, "l3": 50.0}, "rotor_model": "dynamic",
                "aero": {"uh60": {"tail_wake_model": 1, "mr_lift_slope": 6.0}, "load": {}, "bar": {}},
                "sas": {"gains": {"K_q": 5.0, "authority_c": 0.5}}},
-    "mission": {"controller_model_parameters": {"m4": 850.0}, "integrator": "rk4"},
+    "mission": {"controller_model_parameters": {"m4": 850.0}, "integrator": "rk4",
+                "commands": {"file": "c.csv", "columns": {"xbar_ft": None, "xbar_fps": "v", "xbar_fps2": "a"}}},
 }
 
 
@@ -137,7 +138,7 @@ def test_validating_a_mission_file_loads_no_casadi_and_no_physics():
     """config.load of every example mission, and of one that reaches every validator, in a
     fresh process: CasADi is never imported, nor any module of the model, the aerodynamics
     or the control law (the schema takes its words and ranges from light modules)."""
-    files = sorted(str(p) for p in EX.glob("*.yaml") if not p.name.startswith("campaign_"))
+    files = sorted(str(p) for p in EX.glob("*.yaml") if not p.name.startswith(("campaign_", "optimize_")))
     code = f"""
 import sys, json
 import twinlift.config as config
