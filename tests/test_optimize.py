@@ -130,3 +130,18 @@ def test_a_spec_too_large_is_refused_before_solving(tmp_path):
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 2, r.stderr
     assert "too large for this machine" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_ipopt_failing_on_the_linear_model_exits_3_with_its_status(tmp_path):
+    """2,250 ft in at most 4 x 5 s (stage 1's time bound) within 10-deg attitudes: no
+    solution; IPOPT's status and the constraint furthest beyond its bound in one line."""
+    from twinlift.examples import path
+    spec = _spec(tmp_path, f"mission: {path('paper_mission')}\nmove: {{forward_ft: 2250}}\ngrid: {{intervals: 8}}\n"
+                           "initial_guess: {kind: linear_model, duration_s: 5}\nsolver: {max_iterations: 30}\n")
+    r = subprocess.run([str(BIN / "twinlift-optimize"), str(spec), "--out", str(tmp_path / "out"), "--quiet"],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 3, r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if "infeasible" in ln]
+    assert len(lines) == 1 and "Traceback" not in r.stderr
+    assert "IPOPT Maximum_Iterations_Exceeded after 30 iterations" in lines[0] and "binding: " in lines[0]
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
