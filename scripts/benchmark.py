@@ -416,7 +416,7 @@ def section_controllers(args, R):
 
 
 def section_optimize(args, R):
-    print("\n9. The optimizer (examples/optimize_move.yaml; docs/optimize.md)")
+    print("\n10. The optimizer (examples/optimize_move.yaml; docs/optimize.md)")
     import numpy as np
 
     from twinlift.flight.mission import Mission

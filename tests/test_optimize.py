@@ -145,3 +145,18 @@ def test_ipopt_failing_on_the_linear_model_exits_3_with_its_status(tmp_path):
     assert len(lines) == 1 and "Traceback" not in r.stderr
     assert "IPOPT Maximum_Iterations_Exceeded after 30 iterations" in lines[0] and "binding: " in lines[0]
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+@pytest.mark.parametrize("mission, needle", [
+    ("mission: {controller: {kind: lqr}}\n", "expected mission.controller.kind paper"),
+    ("system: {rotor_model: dynamic}\nmission: {gains: {K_D: [4.5, 4.5, 20, 4.5, 4.5, 20, 4.5, 4.5, 4.5, 4.5, "
+     "4.5, 4.5, 4.5, 4.5]}}\n", "expected system.rotor_model quasi_steady"),
+    ("system: {cables: elastic}\n", "expected system.cables inelastic"),
+])
+def test_a_base_mission_the_optimizer_cannot_use_is_refused_before_the_trim(tmp_path, mission, needle):
+    import twinlift as tl
+    (tmp_path / "base.yaml").write_text(mission)
+    spec = _spec(tmp_path, "mission: base.yaml\nmove: {forward_ft: 100}\n")
+    with pytest.raises(ConfigError) as e:
+        tl.optimize(spec)
+    assert needle in str(e.value) and "\n" not in str(e.value) and str(e.value).startswith(str(spec))

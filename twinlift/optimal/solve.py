@@ -136,6 +136,12 @@ def check_base(base, spec) -> None:
     if c.system.rotor_model != "quasi_steady":
         raise ConfigError(f"{where}: expected system.rotor_model quasi_steady in {spec.config.mission} (the "
                           f"optimizer's linearization has the quasi-steady rotor), got {c.system.rotor_model}")
+    if c.mission.controller.kind != "paper":
+        raise ConfigError(f"{where}: expected mission.controller.kind paper in {spec.config.mission} (the optimizer's "
+                          f"closed loop is the paper's law), got {c.mission.controller.kind}")
+    if c.mission.sensors is not None:
+        raise ConfigError(f"{where}: expected no mission.sensors in {spec.config.mission} (the optimizer's closed "
+                          "loop measures the state exactly), got a sensors section")
     if c.system.cables != "inelastic":
         raise ConfigError(f"{where}: expected system.cables inelastic in {spec.config.mission}, got "
                           f"{c.system.cables}")
