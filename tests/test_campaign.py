@@ -243,7 +243,9 @@ def test_folder_is_locked_refused_when_full_and_resume_checks_the_campaign(tmp_p
 
 def test_overwrite_removes_only_what_a_campaign_wrote(tmp_path):
     """--overwrite never deletes a file twinlift did not write: a folder with no journal is
-    refused, and a figure-like file campaign.json does not list stays."""
+    refused, and an overwrite that is not committed (it failed, it was interrupted) leaves
+    the old campaign as it was, apart from a killed campaign's temporary files
+    (tests/test_nothing_lost.py has the commit)."""
     out = tmp_path / "mine"
     out.mkdir()
     mine = [journal.RUNS, journal.SUMMARY, "fig_histograms.png", ".summary.txt.tmp-12345"]
@@ -253,15 +255,20 @@ def test_overwrite_removes_only_what_a_campaign_wrote(tmp_path):
         journal.CampaignFolder(out, overwrite=True).__enter__()
     assert sorted(p.name for p in out.iterdir()) == sorted(mine)      # nothing removed, no lock left
     (out / ".summary.txt.tmp-12345").unlink()
-    # a campaign's folder: the listed figure goes, the user's look-alike stays
-    (out / journal.JOURNAL).write_text("")
-    (out / journal.META).write_text('{"files": ["runs.parquet", "fig_histograms.png"]}')
-    (out / "fig_mine.png").write_text("the user's")
+    (out / journal.JOURNAL).write_text("")                               # not a journal twinlift wrote
+    with pytest.raises(ConfigError, match="holds no twinlift campaign"):
+        journal.CampaignFolder(out, overwrite=True).__enter__()
+    (out / journal.JOURNAL).write_text(json.dumps({"type": "header", "format": journal.FORMAT}) + "\n")
+    with pytest.raises(OutputError, match="runs.parquet exists and is not a file this campaign wrote"):
+        journal.CampaignFolder(out, overwrite=True).__enter__()          # the user's runs.parquet
+    for n in (journal.RUNS, journal.SUMMARY):
+        (out / n).unlink()
     (out / ".runs.parquet.tmp-999999").write_text("a killed campaign's")   # its temporary file goes
     (out / ".notes.tmp-1").write_text("the user's")                         # a look-alike stays
     with journal.CampaignFolder(out, overwrite=True):
         pass
-    assert sorted(p.name for p in out.iterdir() if p.name != journal.LOCK) == [".notes.tmp-1", "fig_mine.png"]
+    assert sorted(p.name for p in out.iterdir() if p.name != journal.LOCK) == [
+        ".journal.jsonl", ".notes.tmp-1", "fig_histograms.png"]
 
 
 def test_report_of_synthetic_rows():

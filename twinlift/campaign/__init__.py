@@ -39,7 +39,8 @@ from ..config import CLI
 from ..errors import ConfigError, Interrupted, TwinliftError, one_line
 from . import journal as journal_mod
 from . import report, sampling
-from .execution import ClusterError, Progress, StopFlag, _check_not_bootstrapping, collect, open_cluster, warm_workers
+from .execution import (ClusterError, Progress, StopFlag, _check_not_bootstrapping, check_scheduler, check_workers,
+                        collect, open_cluster, warm_workers)
 from .spec import CampaignFile, load as load_spec, parse as parse_spec
 from .worker import document_key
 
@@ -220,6 +221,8 @@ class Campaign:
             {name: value}: the campaign's `set`, then the sample's values, as
             ``Mission.from_yaml(mission, overrides)`` takes them.
         """
+        if not isinstance(sample, int) or isinstance(sample, bool) or not 0 <= sample < self.size:
+            raise ConfigError(f"sample {sample!r}: expected a sample id from 0 to {self.size - 1}")
         return {**self.spec.set, **self.samples[sample]}
 
     def set_items(self, sample: int) -> list[str]:
@@ -290,7 +293,7 @@ class Campaign:
     # ------------------------------------------------------------ running it
     def run(self, out, workers: int | None = None, scheduler: str | None = None, resume: bool = False,
             progress=True, overwrite: bool = False, save_series: bool = False, figures: bool = True,
-            retries: int = 2, command=None, given_as: str = "--out") -> CampaignResult:
+            retries: int = 2, command=None, given_as: str = "--out", on_start=None) -> CampaignResult:
         """Fly every sample (with resume: those not done yet) and write the results into out.
 
         Parameters
@@ -319,6 +322,9 @@ class Campaign:
             The command line campaign.json records (default sys.argv).
         given_as : str
             How messages name the folder ("--out").
+        on_start : callable, optional
+            Called with no argument once every sample is valid and the scheduler answered,
+            before the folder is touched (the command line announces the campaign there).
 
         Returns
         -------
@@ -336,8 +342,7 @@ class Campaign:
             Ctrl-C or SIGTERM: the futures were cancelled, the cluster closed, what is done
             written (130 / 143).
         """
-        if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
-            raise ConfigError(f"--workers {workers}: expected an integer >= 1")
+        check_workers(workers)
         if workers is not None and scheduler:
             raise ConfigError(f"--workers {workers}: not used with --scheduler (the cluster's own workers fly "
                               "the samples)")
@@ -347,6 +352,10 @@ class Campaign:
         t0 = time.perf_counter()
         reps = self.validate()
         timing = {"validate_s": time.perf_counter() - t0}
+        if scheduler:   # reached (one overall deadline) before any folder is made
+            scheduler = check_scheduler(scheduler)["address"]
+        if on_start is not None:
+            on_start()
         header = {"fingerprint": self.fingerprint(), "samples": self.size, "campaign_file": self.source,
                   "created": started}
         with StopFlag() as stop, journal_mod.CampaignFolder(out, resume=resume, overwrite=overwrite,
@@ -361,9 +370,8 @@ class Campaign:
 
             def on_result(job, result):
                 row = {"sample": job["sample"], **job["values"], **result["row"]}
-                if result.get("series"):
-                    folder.write(f"{journal_mod.SERIES_DIR}/{job['sample']}.parquet", result["series"])
-                folder.record(row)
+                digest = folder.write_series(job["sample"], result["series"]) if result.get("series") else None
+                folder.record(row, digest)
                 counts["failed"] += 0 if row.get("complete") else 1
                 bar(len(folder.done), counts["failed"])
                 if time.perf_counter() - last_write[0] > REWRITE_INTERVAL_S:
@@ -379,6 +387,10 @@ class Campaign:
                     status = "interrupted"
                 bar(len(folder.done), counts["failed"], final=True)
             except BaseException as exc:
+                if folder.staged:   # --overwrite: the old campaign stays as it was, the new one is dropped
+                    if isinstance(exc, TwinliftError) and exc.args:
+                        exc.args = (f"{exc.args[0].split('; the samples done')[0]}; {self._kept(folder)}",)
+                    raise
                 meta["status"] = "interrupted" if isinstance(exc, KeyboardInterrupt) else "failed"
                 meta["error"] = one_line(exc) if isinstance(exc, TwinliftError) else type(exc).__name__
                 try:  # what is done is written; the error that stopped the campaign is the one raised
@@ -386,13 +398,23 @@ class Campaign:
                 except Exception:  # noqa: BLE001
                     pass
                 raise
+            if status == "interrupted" and folder.staged:
+                raise Interrupted(f"{stop.reason}: {len(folder.done)} of {self.size} samples flown; "
+                                  f"{self._kept(folder)}", stop.signal_name)
             meta["status"] = status
             result = self._finish(folder, meta, figures=figures and status == "complete")
+            folder.commit()   # --overwrite: the complete new campaign swapped in (else nothing to do)
+            result.out = folder.final
         if status == "interrupted":
             n_done = len(result.runs)
             raise Interrupted(f"{stop.reason}: {n_done} of {self.size} samples done, written to {folder.given} "
                               "(runs.parquet); --resume continues", stop.signal_name)
         return result
+
+    @staticmethod
+    def _kept(folder) -> str:
+        return (f"--overwrite keeps the campaign in {folder.given} as it was until a new one is complete "
+                "(the new samples were discarded)")
 
     def _progress(self, progress, already: int):
         if callable(progress) and not isinstance(progress, bool):
@@ -431,7 +453,9 @@ class Campaign:
             if stop.reason:
                 return "interrupted"
             t = time.perf_counter()
-            meta["cluster"]["warm_up_s"] = warm_workers(client, warm_jobs)
+            meta["cluster"]["warm_up_s"] = warm_workers(client, warm_jobs, stop=stop)
+            if stop.reason:
+                return "interrupted"
             timing["warm_up_s"] = time.perf_counter() - t
             t = time.perf_counter()
             jobs = [self.job(i, save_series) for i in todo]

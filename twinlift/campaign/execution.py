@@ -41,6 +41,27 @@ from ..io.progress import StderrLine
 EMBEDDED_CONFIG = {"distributed.worker.profile.enabled": False}
 
 
+#: the overall deadline for reaching an existing scheduler, address to first answer (s).
+#: Engineering choice: a scheduler on the same network answers in well under a second (the
+#: check itself starts a Python process that imports distributed: 2-10 s on a busy machine);
+#: distributed's own connect timeout is 30 s, but it bounds only the TCP connect, not the
+#: handshake (a live non-Dask service held the old code for ever; issue 27).
+SCHEDULER_DEADLINE_S = 45.0
+#: the schemes of Dask's comms that a --scheduler address may use
+SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+#: --workers is refused above this many worker processes per core. Engineering choice: a
+#: worker flies one sample at a time on one thread, so beyond one per core only memory
+#: grows (each worker holds 150-300 MB of imports and compiled steps); 4 per core leaves room
+#: for oversubscribing on purpose and refuses absurd counts (10,000 spawned 298 processes
+#: and 1.8 GB within 120 s; issue 27).
+MAX_WORKERS_PER_CORE = 4
+#: the watchdog: when no sample has finished and no worker has stayed alive for this long
+#: (s), the campaign stops, writes what is done and raises ClusterError (exit 6; the journal
+#: resumes). Engineering choice: the nanny restarts a dead worker in 1-3 s and a cold
+#: worker's first sample (imports, compiled step) takes up to about 20 s; 60 s is 3 times that.
+WATCHDOG_S = 60.0
+
+
 class ClusterError(InstallationError):
     """The Dask cluster cannot run the campaign (it did not start, or it was lost); exit status 6."""
 
@@ -51,6 +72,87 @@ def default_workers() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):
         return max(1, os.cpu_count() or 1)
+
+
+def max_workers() -> int:
+    """The largest --workers accepted: MAX_WORKERS_PER_CORE per core this process may use."""
+    return MAX_WORKERS_PER_CORE * default_workers()
+
+
+def check_workers(workers) -> None:
+    """ConfigError (exit 2) unless workers is None or an integer from 1 to max_workers()."""
+    if workers is None:
+        return
+    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
+        raise ConfigError(f"--workers {workers}: expected an integer >= 1")
+    if workers > max_workers():
+        raise ConfigError(f"--workers {workers}: expected at most {max_workers()} ({MAX_WORKERS_PER_CORE} per core "
+                          f"of the {default_workers()} this process may use; more only costs memory)")
+
+
+def check_address(address: str) -> str:
+    """A --scheduler address checked without connecting: SCHEME://HOST:PORT (SCHEMES) or
+    HOST:PORT. ConfigError (exit 2) otherwise, before any Dask object exists."""
+    import re
+    text = str(address)
+    m = re.fullmatch(r"(?:(?P<scheme>[a-z]+)://)?(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(?P<port>\d{1,5})", text)
+    if m is None or (m["scheme"] and m["scheme"] not in SCHEMES) or not 1 <= int(m["port"]) <= 65535:
+        raise ConfigError(f"--scheduler {text[:200]}: expected the address of a Dask scheduler, "
+                          f"SCHEME://HOST:PORT with SCHEME one of {', '.join(SCHEMES)} (tcp://HOST:8786 of "
+                          "`dask scheduler`)")
+    return text if m["scheme"] else f"tcp://{text}"
+
+
+_PROBE = """
+import json, logging, sys
+logging.disable(logging.CRITICAL)
+from distributed import Client
+c = Client(sys.argv[1], timeout=sys.argv[2] + "s", set_as_default=False)
+n = len(c.scheduler_info().get("workers", {}))
+print(json.dumps({"workers": n}), flush=True)
+c.close(timeout=5)
+"""
+
+
+def check_scheduler(address: str, deadline_s: float = SCHEDULER_DEADLINE_S) -> dict:
+    """Reach the scheduler at address within one overall deadline, in a child process
+    (killed with its group at the deadline), before the campaign makes any folder.
+
+    Returns {"address": normalized address, "workers": n}. ConfigError (exit 2), one line:
+    a malformed address, nothing answering, or a service that is not a Dask scheduler."""
+    import json
+    import subprocess
+    import sys
+    addr = check_address(address)
+    try:
+        proc = subprocess.Popen([sys.executable, "-c", _PROBE, addr, f"{max(1.0, deadline_s - 5):g}"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
+                                text=True, start_new_session=True)
+    except OSError as exc:
+        raise ClusterError(f"--scheduler {address}: cannot start the connection check ({exc})") from None
+    try:
+        out, err = proc.communicate(timeout=deadline_s)
+    except subprocess.TimeoutExpired:
+        with contextlib.suppress(OSError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise ConfigError(f"--scheduler {address}: no Dask scheduler answered within {deadline_s:g} s "
+                          "(is something else listening there?)") from None
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise
+    if proc.returncode == 0:
+        try:
+            return {"address": addr, **json.loads(out.strip().splitlines()[-1])}
+        except (ValueError, IndexError):
+            pass
+    lines = [ln for ln in (err or "").strip().splitlines() if ln.strip()]
+    cause = lines[-1].strip() if lines else f"exit status {proc.returncode}"
+    if "MemoryError" in cause or "unpack" in cause.lower() or "deserial" in cause.lower():
+        cause = "it answered, but not as a Dask scheduler does"
+    raise ConfigError(f"--scheduler {address}: cannot connect ({cause[:200]})")
 
 
 def _check_not_bootstrapping() -> None:
@@ -129,7 +231,7 @@ def open_cluster(workers: int | None = None, scheduler: str | None = None, conne
         if scheduler:
             try:
                 client = Client(scheduler, timeout=f"{connect_timeout_s}s", set_as_default=False)
-            except (OSError, TimeoutError, ValueError) as exc:
+            except Exception as exc:  # noqa: BLE001 - any failure to connect is one line
                 raise ConfigError(f"--scheduler {scheduler}: cannot connect ({type(exc).__name__}: "
                                   f"{one_line(exc)[:200]})") from None
             info = {"kind": "external", "scheduler": scheduler,
@@ -162,10 +264,11 @@ def open_cluster(workers: int | None = None, scheduler: str | None = None, conne
                     cluster.close(timeout=10)
 
 
-def warm_workers(client, jobs: list[dict], timeout_s: float = 600.0) -> dict:
+def warm_workers(client, jobs: list[dict], timeout_s: float = 600.0, stop=None, watchdog_s: float = WATCHDOG_S) -> dict:
     """Prepare a representative sample of each structure on every worker (in its task
     thread, as the samples will be): imports, trim functions and compiled steps loaded
-    before the clock of the samples starts. Returns {worker: seconds}."""
+    before the clock of the samples starts. Returns {worker: seconds}. Ends early (the
+    rest cancelled) when `stop` has a reason; ClusterError when the watchdog trips."""
     from .worker import warm
     addresses = list(client.scheduler_info().get("workers", {}))
     futures = []
@@ -175,13 +278,32 @@ def warm_workers(client, jobs: list[dict], timeout_s: float = 600.0) -> dict:
                                          key=f"twinlift-warm-{uuid.uuid4().hex[:12]}"))
     out: dict = {}
     t0 = time.perf_counter()
-    for f in futures:
-        try:
-            r = f.result(timeout=max(1.0, timeout_s - (time.perf_counter() - t0)))
-            out[r["worker"]] = out.get(r["worker"], 0.0) + r["seconds"]
-        except Exception:  # noqa: BLE001 - a worker that cannot warm up flies its samples cold
-            pass
-        f.release()
+    dog = Watchdog(client, watchdog_s)
+    pending = set(futures)
+    try:
+        while pending and time.perf_counter() - t0 < timeout_s:
+            if stop is not None and stop.reason:
+                break
+            done = {f for f in pending if f.done()}
+            pending -= done
+            if not done:
+                time.sleep(0.1)
+            for f in done:
+                dog.progress()
+                try:
+                    r = f.result()
+                    out[r["worker"]] = out.get(r["worker"], 0.0) + r["seconds"]
+                except Exception:  # noqa: BLE001 - a worker that cannot warm up flies its samples cold
+                    pass
+            if pending and not done and dog.tripped():
+                raise ClusterError(f"no Dask worker stayed alive for {dog.limit:g} s during the warm-up (the workers "
+                                   "keep dying: out of memory?); the samples done are kept, --resume continues")
+    finally:
+        with contextlib.suppress(Exception):
+            if pending:
+                client.cancel(list(pending), force=True)
+        for f in futures:
+            f.release()
     return out
 
 
@@ -262,8 +384,41 @@ def _lost_row(exc: BaseException) -> dict:
     return {"failure_kind": ERROR, "failure_cause": f"{type(exc).__name__}: {one_line(exc)[:1000]}"}
 
 
+class Watchdog:
+    """Whether the cluster can still make progress: trips when, for watchdog_s, no sample
+    has finished and no worker has stayed alive throughout (every worker died and was
+    restarted, or none is left: an OOM killer, lost machines). Polls the scheduler's worker
+    list at most once a second."""
+
+    def __init__(self, client, watchdog_s: float = WATCHDOG_S, clock=time.monotonic):
+        self.client, self.limit, self.clock = client, float(watchdog_s), clock
+        self.first_seen: dict = {}
+        self.last_progress = clock()
+        self.last_poll = -1e300
+
+    def progress(self) -> None:
+        self.last_progress = self.clock()
+
+    def workers(self) -> list:
+        try:
+            return list(self.client.scheduler_info().get("workers", {}))
+        except Exception:  # noqa: BLE001 - a scheduler that does not answer has no worker for us
+            return []
+
+    def tripped(self) -> bool:
+        now = self.clock()
+        if now - self.last_poll < 1.0:
+            return False
+        self.last_poll = now
+        alive = self.workers()
+        self.first_seen = {a: self.first_seen.get(a, now) for a in alive}
+        if now - self.last_progress < self.limit:
+            return False
+        return not any(now - t0 >= self.limit for t0 in self.first_seen.values())
+
+
 def collect(client, jobs: list[dict], on_result, stop: StopFlag, tick=None, retries: int = 2,
-            max_in_flight: int | None = None) -> str:
+            max_in_flight: int | None = None, watchdog_s: float = WATCHDOG_S, task=None) -> str:
     """Submit the jobs and hand each result to on_result as it finishes.
 
     Parameters
@@ -282,6 +437,11 @@ def collect(client, jobs: list[dict], on_result, stop: StopFlag, tick=None, retr
         Dask's retries of a task that raised.
     max_in_flight : int, optional
         Tasks submitted ahead of the results (default: all at once).
+    watchdog_s : float
+        Watchdog's limit (s): no sample finished and no worker alive throughout it ends
+        the collection with ClusterError.
+    task : callable, optional
+        What flies a job (default twinlift.campaign.worker.run_sample).
 
     Returns
     -------
@@ -291,11 +451,13 @@ def collect(client, jobs: list[dict], on_result, stop: StopFlag, tick=None, retr
     Raises
     ------
     ClusterError
-        The cluster lost a sample (the scheduler went away).
+        The cluster lost a sample (the scheduler went away), or the watchdog tripped.
     """
     from distributed import as_completed
 
     from .worker import run_sample
+    run_sample = task or run_sample
+    dog = Watchdog(client, watchdog_s)
     nonce = uuid.uuid4().hex[:10]
     pending = list(jobs)[::-1]
     by_key: dict = {}
@@ -318,6 +480,10 @@ def collect(client, jobs: list[dict], on_result, stop: StopFlag, tick=None, retr
                 return "interrupted"
             batch = ac.next_batch(block=False)
             if not batch:
+                if dog.tripped():
+                    raise ClusterError(f"no Dask worker stayed alive for {dog.limit:g} s and no sample finished "
+                                       "(the workers keep dying: out of memory?); the samples done are kept, "
+                                       "--resume continues")
                 time.sleep(0.05)
                 if tick is not None and time.perf_counter() - last_tick > 1.0:
                     last_tick = time.perf_counter()
@@ -338,6 +504,7 @@ def collect(client, jobs: list[dict], on_result, stop: StopFlag, tick=None, retr
                     raise ClusterError(f"the Dask cluster lost sample {job['sample']} (status {f.status}: the "
                                        "scheduler went away?); the samples done are kept, --resume continues")
                 f.release()
+                dog.progress()
                 on_result(job, result)
                 if stop.reason:
                     return "interrupted"

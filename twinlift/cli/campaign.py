@@ -78,15 +78,17 @@ def _run(args) -> int:
             print(f"  {i:6d}  " + " ".join(f"--set {s}" for s in c.set_items(i)))
         return 0
     out = args.out or str(Path("results") / Path(args.campaign).stem)
-    if not args.quiet:
-        where = f"the Dask cluster at {args.scheduler}" if args.scheduler else \
-            f"an embedded Dask cluster of {args.workers or 'one worker per core'}" + \
-            (" workers" if args.workers else "")
-        common._say(f"twinlift-campaign: {args.campaign}: {c.size} samples of {c.mission_path} on {where}; "
-                    f"results in {out}")
+    def announce():   # once the samples are valid and the scheduler answered: a refusal announces nothing
+        if not args.quiet:
+            where = f"the Dask cluster at {args.scheduler}" if args.scheduler else \
+                f"an embedded Dask cluster of {args.workers or 'one worker per core'}" + \
+                (" workers" if args.workers else "")
+            common._say(f"twinlift-campaign: {args.campaign}: {c.size} samples of {c.mission_path} on {where}; "
+                        f"results in {out}")
     res = c.run(out, workers=args.workers, scheduler=args.scheduler, resume=args.resume, overwrite=args.overwrite,
                 progress=not args.quiet, save_series=args.save_series, figures=not args.no_figures,
-                retries=args.retries, command=sys.argv, given_as="--out" if args.out else "output folder")
+                retries=args.retries, command=sys.argv, given_as="--out" if args.out else "output folder",
+                on_start=announce)
     print(res.table)
     common._say(f"twinlift-campaign: results in {out} (runs.parquet, campaign.json, summary.txt"
                 f"{', figures' if not args.no_figures else ''})")

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from ..errors import ConfigError
 
@@ -66,6 +67,11 @@ def _body(args) -> int:
 
     loops = _loops(args.loops)
     mission = Mission.from_yaml(args.mission, args.sets, given=config.CLI)
+    targets = [(f"--mat {args.mat}", Path(f"{args.mat}_{lp}.mat")) for lp in loops] if args.mat else []
+    targets += [(f"--figure {args.figure}", Path(args.figure))] if args.figure else []
+    for opt, path in targets:   # twinlift never replaces a file it did not write: checked before the work
+        if path.exists() or path.is_symlink():
+            raise OutputError(f"{opt}: {path} exists; move it away or choose another name")
     artifacts.manifest()
     op = twin.operating_point(mission)
     lins = {lp: twin.linearize(mission, lp, args.inputs, args.basis, op=op) for lp in loops}

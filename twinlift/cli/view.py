@@ -47,27 +47,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _write_page(view, data, out: Path) -> None:
-    """Write the page: into a twinlift results folder as one of its recorded files (under its
-    lock); elsewhere only over nothing or over an earlier replay page."""
-    from ..io import outdir
-    if outdir.is_results_folder(out.parent):
-        with outdir.OutputFolder(out.parent, overwrite=True, given_as="--out") as folder:
-            view.write_html(data, folder.path(out.name))
-            folder.commit([out.name], keep_others=True)
-        return
-    if out.is_file():
-        try:
-            with open(out, encoding="utf-8", errors="replace") as fh:
-                ours = 'id="twinlift-data"' in fh.read(1 << 22)
-        except OSError:
-            ours = False
-        if not ours:
-            raise OutputError(f"--out {out}: exists and is not a replay page twinlift wrote; move it away "
-                              "or choose another --out")
-    view.write_html(data, out)
-
-
 def _body(args) -> int:
     from ..io import view
     if args.gif and args.mp4:
@@ -91,7 +70,7 @@ def _body(args) -> int:
     data = view.from_folder(args.results)
     if anim is None:
         out = Path(args.out) if args.out else Path(args.results) / "view.html"
-        _write_page(view, data, out)
+        view.write_page(data, out)
         size = out.stat().st_size / 1e6
         print(f"{PROG}: {out} ({size:.1f} MB, {data['frames']} frames, "
               f"t = {data['t_start']:.2f} to {data['t_end']:.2f} s){' [run stopped early]' if data['stopped'] else ''}")

@@ -176,10 +176,11 @@ class Run:
     def view(self, path=None):
         """The replay page of this run (twinlift.io.view, docs/view.md): one self-contained
         HTML file that works offline. path: write it there and return the Path; None:
-        return the page's HTML text."""
+        return the page's HTML text. A file at path that is not a replay page twinlift
+        wrote, or a run's result file, is never replaced: OutputError (io/view.write_page)."""
         from ..io import view
         data = view.build(self.series, self.summary, cfg=self.mission.config, title=Path(self.mission.source).stem,
                           segments=self.setup.segments)
         if path is None:
             return view.page_html(data)
-        return view.write_html(data, path)
+        return view.write_page(data, path, what="Run.view")

@@ -229,6 +229,27 @@ def _finite_columns(df, names) -> tuple[np.ndarray, int]:
     return A, nbad
 
 
+#: the most frames a page holds (issue 27: a 3,000-s run made a 47.8-MB page, a 12,500-s
+#: one 197 MB). Engineering choice: a frame is about 530 bytes of base64 data, so 15,000
+#: frames are about 8 MB beside three.js's 0.7 MB: under 10 MB for any run; at 30 frames
+#: per second that is 500 s of flight (the paper's 112-s mission keeps every frame).
+MAX_FRAMES = 15_000
+#: the frame rates a long run's page steps down through (frames per second of flight)
+FPS_STEPS = (30, 15, 10, 6, 5, 3, 2, 1, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001)
+
+
+def page_fps(t0: float, t1: float, fps: float = FPS) -> float:
+    """The page's frame rate: fps, or for a long run the highest of FPS_STEPS (below fps)
+    that keeps the frames within MAX_FRAMES; the full series stays in the results folder."""
+    span = max(0.0, float(t1) - float(t0))
+    if span * fps + 2 <= MAX_FRAMES:
+        return fps
+    for f in FPS_STEPS:
+        if f <= fps and span * f + 2 <= MAX_FRAMES:
+            return f
+    return (MAX_FRAMES - 2) / span
+
+
 def frame_times(t0: float, t1: float, fps: int = FPS) -> np.ndarray:
     """Times of the page's frames: t0 + k / fps up to t1, and t1 itself."""
     n = int(math.floor((t1 - t0) * fps + 1e-9))
@@ -376,6 +397,8 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
     A, replaced = _finite_columns(series, names)
     ang = [k for k, n in enumerate(names) if n.rstrip("0123456789") in ("phi", "theta", "psi")]
     A[:, ang] = np.rad2deg(np.unwrap(np.deg2rad(A[:, ang]), axis=0))
+    planned = float(cfg.mission.end_time_s) if cfg is not None else float(t_src[-1])
+    fps = page_fps(float(t_src[0]), max(float(t_src[-1]), planned), fps)   # the unflown rest's path too
     t = frame_times(float(t_src[0]), float(t_src[-1]), fps)
     F = _resample(t_src, A, t)
     c = {n: F[:, k] for k, n in enumerate(names)}
@@ -529,6 +552,43 @@ def page_html(data: dict) -> str:
             raise RuntimeError(f"{TEMPLATE}: no {token}")
         html = html.replace(token, value)
     return html
+
+
+#: the names a replay page may have (a page is HTML: never a run's CSV, JSON or figure)
+PAGE_SUFFIXES = (".html", ".htm")
+
+
+def is_page_file(path) -> bool:
+    """Whether path is a replay page twinlift wrote (its data element is in it)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            return 'id="twinlift-data"' in fh.read(1 << 22)
+    except OSError:
+        return False
+
+
+def write_page(data: dict, out, what: str = "--out") -> Path:
+    """Write the replay page to out without losing anyone's file (issue 27).
+
+    The name must end in .html or .htm. Into a twinlift results folder the page is added as
+    one of its recorded files, under the folder's lock (io/outdir.OutputFolder: staged,
+    then moved in; a file of the run, or a user's file, is never replaced). Elsewhere it
+    replaces nothing but an earlier replay page. OutputError (exit 5) otherwise, with
+    nothing changed."""
+    from . import outdir
+    out = Path(out)
+    if out.suffix.lower() not in PAGE_SUFFIXES:
+        raise OutputError(f"{what} {out}: expected a page name ending in .html (a replay page is HTML; "
+                          "it never takes the name of a run's file)")
+    if outdir.is_results_folder(out.parent):
+        with outdir.OutputFolder(out.parent, overwrite=True, given_as=what) as folder:
+            write_html(data, folder.path(out.name))
+            folder.commit([out.name], keep_others=True)
+        return out
+    if out.exists() and not out.is_dir() and not is_page_file(out):
+        raise OutputError(f"{what} {out}: exists and is not a replay page twinlift wrote; move it away "
+                          "or choose another name")
+    return write_html(data, out)
 
 
 def write_html(data: dict, path) -> Path:
