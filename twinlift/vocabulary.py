@@ -110,6 +110,21 @@ def model_options() -> tuple:
     return tuple(n for n, e in tables.read(TABLES["uh60"]).items() if isinstance(e, dict) and e.get("option") is True)
 
 
+#: uh60.yaml entries that the twin-lift system's equations do not read (issue 27: a mission
+#: accepted them and changed nothing). They serve the single-helicopter trim
+#: (twinlift-trim --single) and the record of the UH-60A; in a mission they are refused with
+#: where the twin-lift model takes the quantity from. Checked by
+#: tests/test_nothing_lost.py::test_11_the_refused_uh60_entries_change_nothing_in_the_model.
+NOT_IN_TWIN_LIFT = {
+    "rho": "the twin-lift system's air density is system.air_density_slug_ft3 (or --set rho=...)",
+    "weight": "the helicopters' masses are system.parameters.m1 and m2 (slug)",
+    "Ixx": "the helicopters' inertias are system.parameters.Ixx1, Ixx2 ... (slug ft^2)",
+    "Iyy": "the helicopters' inertias are system.parameters.Iyy1, Iyy2 ... (slug ft^2)",
+    "Izz": "the helicopters' inertias are system.parameters.Izz1, Izz2 ... (slug ft^2)",
+    "Ixz": "the twin-lift model's helicopters have no product of inertia (system.parameters)",
+}
+
+
 def blade_limits_deg(uh60: dict) -> dict:
     """{control: (lo, hi)} of the blade-angle limits in the values of a uh60.yaml table, deg,
     controls in the order of twinlift.signals.CONTROL_NAMES (paper Table 2: collective and

@@ -16,7 +16,7 @@ import threading
 import warnings
 
 from .. import notices
-from ..errors import EXIT_INTERNAL, Interrupted, TwinliftError, one_line
+from ..errors import EXIT_INTERNAL, Interrupted, OutputError, TwinliftError, one_line
 
 
 class _Notice(logging.Handler):
@@ -141,18 +141,77 @@ class Preload:
                 pass
 
 
+class _StdoutFailed(OutputError):
+    """stdout cannot take the command's output (a full disk, /dev/full, a closed pipe)."""
+
+
+class _GuardedStdout:
+    """sys.stdout while a command runs: a failing write or flush becomes one _StdoutFailed
+    (an OutputError, exit 5) instead of an OSError from anywhere (issue 27: `> /dev/full`
+    gave "internal error: OSError" after the results were written)."""
+
+    def __init__(self, real):
+        self.real = real
+
+    def _fail(self, exc: OSError):
+        from ..io.results import os_cause
+        if isinstance(exc, BrokenPipeError):
+            raise exc
+        raise _StdoutFailed(f"stdout: cannot write the output ({os_cause(exc)}); the files the command wrote are "
+                            "complete") from None
+
+    def write(self, text):
+        try:
+            return self.real.write(text)
+        except OSError as exc:
+            self._fail(exc)
+
+    def flush(self):
+        try:
+            self.real.flush()
+        except OSError as exc:
+            self._fail(exc)
+
+    def __getattr__(self, name):
+        return getattr(self.real, name)
+
+
+def _silence_stdout() -> None:
+    """After stdout failed: point fd 1 at /dev/null, so that the interpreter's final flush
+    of what is still buffered does not print a traceback at exit."""
+    import os
+    try:
+        fd = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(fd, 1)
+        os.close(fd)
+        sys.stdout = open(os.devnull, "w")
+    except OSError:
+        pass
+
+
 def run(prog: str, body, args, debug: bool = False) -> int:
     """Call body(args) and turn whatever it raises into one line and an exit status."""
     handler = _Notice(prog)
     log = logging.getLogger("twinlift")
     log.addHandler(handler)
     log.propagate = False
+    real = sys.stdout
+    guarded = real is not None and not isinstance(real, _GuardedStdout)
+    if guarded:
+        sys.stdout = _GuardedStdout(real)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             import numpy as np
             with np.errstate(all="ignore"):
-                return body(args)
+                code = body(args)
+        if sys.stdout is not None:
+            sys.stdout.flush()   # the output's errors here, as one line, not at the interpreter's exit
+        return code
+    except _StdoutFailed as exc:
+        _silence_stdout()
+        _say(f"{prog}: {exc}")
+        return exc.exit_code
     except TwinliftError as exc:
         if debug:
             import traceback
@@ -165,6 +224,7 @@ def run(prog: str, body, args, debug: bool = False) -> int:
         _say(f"{prog}: interrupted")
         return 130
     except BrokenPipeError:  # e.g. `twinlift-sim ... | head`
+        _silence_stdout()
         return EXIT_INTERNAL
     except Exception as exc:  # last resort: one line, not a traceback
         if debug:
@@ -174,6 +234,8 @@ def run(prog: str, body, args, debug: bool = False) -> int:
         return EXIT_INTERNAL
     finally:
         log.removeHandler(handler)
+        if guarded and isinstance(sys.stdout, _GuardedStdout):
+            sys.stdout = real
 
 
 def standard_options(parser, prog: str) -> None:

@@ -186,6 +186,10 @@ class Aero(_Strict):
     def _names(cls, v, info):
         v = _check_names(v, aero_names(info.field_name), f"twinlift/aero/data/{info.field_name}.yaml")
         if info.field_name == "uh60":
+            for k in v:
+                if k in vocabulary.NOT_IN_TWIN_LIFT:
+                    raise At((k,), f"not used by the twin-lift model (an entry of the single-helicopter trim, "
+                                   f"twinlift-trim --single): {vocabulary.NOT_IN_TWIN_LIFT[k]}")
             for k in vocabulary.model_options():
                 if k in v and v[k] not in (0, 1):
                     raise At((k,), f"expected 0 or 1 (a model option: it chooses between equations; "
@@ -388,7 +392,7 @@ class Waypoint(_Strict):
     x_ft: Number = Field(ge=-1e6, le=1e6)
     y_ft: Number = Field(ge=-1e6, le=1e6)
     height_ft: Number = Field(0.0, ge=-1000.0, le=10000.0)
-    speed_kt: Number = Field(15.0, gt=0.0, le=60.0)
+    speed_kt: Number = Field(15.0, ge=0.5, le=60.0)      # >= 0.5 kt: a slower leg's duration overflows (issue 27)
     hold_s: Number = Field(0.0, ge=0.0, le=1e5)
     heading_deg: Optional[Number] = Field(None, ge=-3600.0, le=3600.0)
 
@@ -401,7 +405,7 @@ class Route(_Strict):
     hold). start_s: when the first leg starts (after a lift, say)."""
 
     start_s: Number = Field(0.0, ge=0.0)
-    max_accel_fps2: Number = Field(2.0, gt=0.0, le=32.0)
+    max_accel_fps2: Number = Field(2.0, ge=0.01, le=32.0)  # >= 0.01 ft/s^2: as speed_kt (issue 27)
     heading_turn_rate_dps: Number = Field(3.0, gt=0.0, le=30.0)
     waypoints: list[Waypoint] = Field(min_length=1, max_length=MAX_SEGMENTS)
 

@@ -36,28 +36,77 @@ class Segment:
     change: float
 
 
-def quintic(t, t0, duration):
-    """(s, s', s'', s''') of the normalized quintic at times t (arrays)."""
+def quintic(t, t0, duration, duration2=None, duration3=None):
+    """(s, s', s'', s''') of the normalized quintic at times t (arrays). duration2,
+    duration3: duration**2 and **3 if already known (ChannelPlan: each segment's, computed
+    as here, so that arrays of durations give the same bits as each one alone)."""
     t = np.asarray(t, float)
     tau = np.clip((t - t0) / duration, 0.0, 1.0)
     inside = (t > t0) & (t < t0 + duration)
     s = tau**3 * (10 - 15 * tau + 6 * tau**2)
     sd = 30 * tau**2 * (1 - tau) ** 2 / duration
-    sdd = 60 * tau * (1 - tau) * (1 - 2 * tau) / duration**2
-    sddd = np.where(inside, 60 * (1 - 6 * tau + 6 * tau**2) / duration**3, 0.0)
+    sdd = 60 * tau * (1 - tau) * (1 - 2 * tau) / (duration**2 if duration2 is None else duration2)
+    sddd = np.where(inside, 60 * (1 - 6 * tau + 6 * tau**2) / (duration**3 if duration3 is None else duration3), 0.0)
     return s, sd, sdd, sddd
+
+
+class ChannelPlan:
+    """One channel's segments, indexed so that the commands at any times cost O(log n) per
+    time for n segments (issue 27: a 10,000-waypoint route's cost grew with steps x
+    waypoints). When the channel's segments are in time order and do not overlap (what the
+    mission file's validation and routes give), at most one is moving at any time: the
+    completed ones add their whole change (a prefix sum, added in the same order as the
+    plain sum), the last one that ended and the moving one their quintic (just past its
+    end, (t - t0) / duration may round below 1): the numbers are bit-identical to the plain
+    sum's. Other lists are summed plainly."""
+
+    def __init__(self, segments, channel):
+        segs = [s for s in segments if s.channel == channel]
+        self.segments = segs
+        t0 = np.array([s.t0 for s in segs], float)
+        dur = np.array([s.duration for s in segs], float)
+        ends = t0 + dur
+        self.indexed = bool(len(segs) == 0 or (np.all(np.diff(t0) >= 0) and np.all(ends[:-1] <= t0[1:])))
+        self.t0, self.dur, self.ends = t0, dur, ends
+        self.change = np.array([s.change for s in segs], float)
+        self.dur2 = np.array([s.duration**2 for s in segs], float)   # as quintic computes them for one
+        self.dur3 = np.array([s.duration**3 for s in segs], float)
+        prefix = [0.0]
+        for c in self.change:            # sequential, as the plain sum adds them
+            prefix.append(prefix[-1] + float(c))
+        self.prefix = np.array(prefix)
+
+    def __call__(self, t):
+        """Displacement (ft, or rad), velocity, acceleration and jerk at times t."""
+        t = np.asarray(t, float)
+        if not self.indexed:
+            out = [np.zeros_like(t) for _ in range(4)]
+            for seg in self.segments:
+                for k, val in enumerate(quintic(t, seg.t0, seg.duration)):
+                    out[k] += seg.change * val
+            return out
+        n = len(self.segments)
+        t1 = np.atleast_1d(t)
+        out = [np.zeros_like(t1) for _ in range(4)]
+        if n > 0:
+            done = np.searchsorted(self.ends, t1, side="right")     # segments ended at or before t
+            # the last one that ended is evaluated too: just past its end, (t - t0) / duration
+            # may round below 1, and the plain sum adds what its quintic gives there
+            out[0] += self.prefix[np.maximum(done - 1, 0)]
+            nxt = np.minimum(done, n - 1)
+            for sel, js in ((done >= 1, done - 1),                              # the last that ended
+                            ((done < n) & (t1 > self.t0[nxt]), nxt)):           # the one moving
+                if np.any(sel):
+                    js = js[sel]
+                    for k, val in enumerate(quintic(t1[sel], self.t0[js], self.dur[js], self.dur2[js],
+                                                    self.dur3[js])):
+                        out[k][sel] += self.change[js] * val
+        return out if np.ndim(t) else [o[0] for o in out]
 
 
 def channel_commands(t, segments, channel):
     """Displacement (ft), velocity, acceleration and jerk of one channel at times t."""
-    t = np.asarray(t, float)
-    out = [np.zeros_like(t) for _ in range(4)]
-    for seg in segments:
-        if seg.channel != channel:
-            continue
-        for k, val in enumerate(quintic(t, seg.t0, seg.duration)):
-            out[k] += seg.change * val
-    return out
+    return ChannelPlan(segments, channel)(t)
 
 
 def headings(vx, vy, ax, ay, jx, jy, psi0, hold_speed=1.0):
@@ -128,10 +177,17 @@ class Commands:
         psi0 = self.y_trim[list(HEADINGS)]
         self._filter = [np.array([psi0[i], 0.0]) for i in range(2)]  # (psi, psi') per helicopter
 
+    def _plan(self, channel) -> ChannelPlan:
+        plans = self.__dict__.setdefault("_plans", {})
+        if channel not in plans:
+            plans[channel] = ChannelPlan(self.segments, channel)
+        return plans[channel]
+
     def channel(self, t, channel):
-        """(change, rate, acceleration, jerk) of a channel at times t: its segments' and, with
-        a command table, the table's (ft or rad)."""
-        out = channel_commands(t, self.segments, channel)
+        """(change, rate, acceleration, jerk) of a channel at times t: its segments' (the moving
+        leg found by binary search, ChannelPlan) and, with a command table, the table's (ft or
+        rad)."""
+        out = self._plan(channel)(t)
         if self.table is not None and channel in self.table.channels:
             out = [a + b for a, b in zip(out, self.table.channel(t, channel))]
         return out
