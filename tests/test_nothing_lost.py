@@ -312,31 +312,38 @@ def test_6_the_watchdog_trips_only_when_no_worker_lives_and_nothing_finishes():
     assert dog.tripped()
 
 
-def _kill_worker_and_nanny(job):
-    """A sample whose worker and its nanny die at once (an OOM killer taking the group)."""
+def _kill_the_worker(job):
+    """A sample whose worker dies at once (as by an OOM killer's SIGKILL)."""
     import os
     import signal
-    os.kill(os.getppid(), signal.SIGKILL)
     os.kill(os.getpid(), signal.SIGKILL)
 
 
 @pytest.mark.slow
 def test_6_a_cluster_whose_workers_all_died_ends_with_a_cluster_error(tmp_path):
+    """A scheduler with one worker started without a nanny (`dask worker --no-nanny`: nothing
+    restarts it, as when an OOM killer takes the whole group); its first sample kills it.
+    collect() ends with the watchdog's ClusterError instead of waiting for ever."""
     import psutil
     from distributed import Client, LocalCluster
     from twinlift.campaign.execution import ClusterError, StopFlag, collect
-    cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = LocalCluster(n_workers=0, dashboard_address=None)
+    worker = subprocess.Popen([str(BIN / "dask"), "worker", cluster.scheduler_address, "--no-nanny", "--nthreads",
+                               "1", "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     client = Client(cluster, set_as_default=False)
     got = []
-    t0 = time.time()
     try:
+        client.wait_for_workers(1, timeout=120)
+        t0 = time.time()
         with StopFlag() as stop, pytest.raises(ClusterError, match="no Dask worker stayed alive for 5 s"):
             collect(client, [{"sample": i} for i in range(4)], lambda job, r: got.append(job), stop,
-                    watchdog_s=5.0, task=_kill_worker_and_nanny)
+                    watchdog_s=5.0, task=_kill_the_worker)
+        assert time.time() - t0 < 90 and got == []
     finally:
         client.close(timeout=10)
         cluster.close(timeout=10)
-    assert time.time() - t0 < 90 and got == []
+        worker.kill()
+    assert worker.wait(timeout=30) == -signal.SIGKILL            # killed by its sample
     time.sleep(1.0)
     left = [p for p in psutil.Process().children(recursive=True) if p.is_running() and p.status() != "zombie"]
     assert not left, left
