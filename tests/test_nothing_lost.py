@@ -233,8 +233,8 @@ def test_2_a_failing_overwrite_keeps_a_complete_campaign_byte_identical(complete
 def test_2_an_overwrite_interrupted_before_any_sample_keeps_the_campaign(complete_campaign, tmp_path, delay_s):
     import yaml
     c, _ = _copy(complete_campaign, tmp_path)
-    camp = tmp_path / "big.yaml"       # 40 samples of the paper's 112-s mission: about 20 s of flying
-    camp.write_text(yaml.safe_dump({"mission": str(PAPER), "samples": 40, "seed": 2,
+    camp = tmp_path / "big.yaml"   # 400 samples of the paper's 112-s mission: minutes of flying (40 could all
+    camp.write_text(yaml.safe_dump({"mission": str(PAPER), "samples": 400, "seed": 2,   # finish within 8 s)
                                     "vary": [{"name": "m4", "distribution": "uniform", "low": 700, "high": 760}]}))
     before = snapshot(c)
     proc = subprocess.Popen([str(BIN / "twinlift-campaign"), str(camp), "--out", str(c), "--overwrite", "--quiet",
@@ -327,6 +327,7 @@ def test_6_a_cluster_whose_workers_all_died_ends_with_a_cluster_error(tmp_path):
     import psutil
     from distributed import Client, LocalCluster
     from twinlift.campaign.execution import ClusterError, StopFlag, collect
+    before = {p.pid for p in psutil.Process().children(recursive=True)}   # earlier tests' children in this worker
     cluster = LocalCluster(n_workers=0, dashboard_address=None)
     worker = subprocess.Popen([str(BIN / "dask"), "worker", cluster.scheduler_address, "--no-nanny", "--nthreads",
                                "1", "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -345,7 +346,8 @@ def test_6_a_cluster_whose_workers_all_died_ends_with_a_cluster_error(tmp_path):
         worker.kill()
     worker.wait(timeout=30)   # (the `dask` command's own process ends once its worker died)
     time.sleep(1.0)
-    left = [p for p in psutil.Process().children(recursive=True) if p.is_running() and p.status() != "zombie"]
+    left = [p for p in psutil.Process().children(recursive=True)
+            if p.pid not in before and p.is_running() and p.status() != "zombie"]
     assert not left, left
 
 
