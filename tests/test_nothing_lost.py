@@ -524,3 +524,57 @@ def test_9_a_3000_s_run_gives_a_page_under_10_mb_that_plays(tmp_path):
     data = view.read_page(page.read_text())
     assert data["t_end"] == pytest.approx(3000.0) and data["frames"] <= view.MAX_FRAMES
     assert (tmp_path / "r" / "timeseries.parquet").is_file()         # the full series beside it
+
+
+# ---------------------------------------------------------------- 10. YAML counted while parsing
+
+def _cpu(fn, *args):
+    """(result or the ConfigError raised, CPU seconds of this process): CPU time, not wall
+    time, so a loaded shared machine does not fail the bound."""
+    from twinlift import ConfigError
+    t0 = time.process_time()
+    try:
+        out = fn(*args)
+    except ConfigError as exc:
+        out = exc
+    return out, time.process_time() - t0
+
+
+def test_10_yaml_under_the_size_cap_is_refused_or_read_in_about_a_second(tmp_path):
+    from twinlift import ConfigError, config
+    from twinlift.config import yamlio
+    # the issue's case: 199,000 numbers (597 kB, under the 1-MB cap; 17 s / 220 MB before)
+    nums = tmp_path / "nums.yaml"
+    nums.write_text("mission: {end_time_s: 3, xs: [" + ", ".join(str(k % 10) for k in range(199_000)) + "]}\n")
+    assert nums.stat().st_size < yamlio.MAX_FILE_BYTES
+    doc, cpu = _cpu(yamlio.read_yaml, nums)
+    assert len(doc["mission"]["xs"]) == 199_000 and cpu < 3.0, cpu      # read: fewer than MAX_NODES values
+    err, cpu = _cpu(config.load, nums)
+    assert isinstance(err, ConfigError) and str(err).startswith(str(nums)) and cpu < 4.0, (err, cpu)
+    # the densest file under the cap: 499,000 values in 998 kB, refused on the event count
+    dense = tmp_path / "dense.yaml"
+    dense.write_text("[" + ",".join("0" * 499_000) + "]\n")
+    assert dense.stat().st_size < yamlio.MAX_FILE_BYTES
+    err, cpu = _cpu(yamlio.read_yaml, dense)
+    assert isinstance(err, ConfigError) and cpu < 1.5, (err, cpu)
+    assert str(err) == (f"{dense}: YAML error: the document has more than 200,000 values (numbers, strings, "
+                        "lists and mappings); a mission file needs far fewer")
+    assert "alias" not in str(err)                  # no blame on aliases that are not there
+    rc, _, e = tool("twinlift-trim", dense, cwd=tmp_path, timeout=60)
+    assert rc == 2 and "more than 200,000 values" in one_line(e) and "alias" not in e, e
+    # too deep without an alias: refused on the events too
+    deep = tmp_path / "deep.yaml"
+    deep.write_text("a: " + "[" * 60 + "]" * 60 + "\n")
+    err, _ = _cpu(yamlio.read_yaml, deep)
+    assert str(err) == f"{deep}: YAML error: nested more than 50 levels deep"
+
+
+@pytest.mark.parametrize("path", sorted(EX.glob("*.yaml")), ids=lambda p: p.name)
+def test_10_libyaml_reads_every_example_as_the_python_parser_does(path):
+    """A second formulation: the pure-Python parser (the loader before this change) reads
+    every example mission to the same document as libyaml's."""
+    from twinlift.config import yamlio
+    if yamlio._CLoader is None:
+        pytest.skip("PyYAML without libyaml: the Python parser is the only one")
+    text = path.read_text()
+    assert yamlio._load(yamlio._CLoader, text, str(path)) == yamlio._load(yamlio._Loader, text, str(path))

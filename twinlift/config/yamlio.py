@@ -8,6 +8,13 @@ Differences from PyYAML's safe loader, each to avoid a silently wrong or a hung 
 - bounded: the file at most MAX_FILE_BYTES, the document at most MAX_NODES nodes once
   its aliases are expanded (a 465-byte "alias bomb" expands to billions), at most
   MAX_DEPTH levels deep; each refused in constant memory, before anything is built.
+  The nodes are counted on the parser's event stream before any node is composed
+  (_count_events), with libyaml's parser when PyYAML has it (yaml.__with_libyaml__): a
+  file under the size cap with too many values is refused in well under a second instead
+  of after composing them (issue 27 item 10: 199,000 numbers took 17 s and 220 MB).
+  libyaml also composes; its wording of a syntax error differs from PyYAML's, so a file
+  it refuses is parsed again by the pure-Python parser for the message (files up to
+  _PY_MESSAGE_BYTES; a larger one gets libyaml's message).
 """
 
 from __future__ import annotations
@@ -23,6 +30,12 @@ from ..errors import ConfigError
 MAX_FILE_BYTES = 1_000_000      # a mission file is a few kB; 1 MB leaves room for long routes
 MAX_NODES = 200_000             # nodes of the document after alias expansion
 MAX_DEPTH = 50                  # nesting levels
+_PY_MESSAGE_BYTES = 200_000     # engineering choice: the pure-Python re-parse for a message stays under ~2 s
+
+try:  # libyaml's parser (C): an order of magnitude faster than PyYAML's Python one
+    from yaml._yaml import CParser as _CParser
+except ImportError:  # PyYAML built without libyaml: the Python parser, same results
+    _CParser = None
 
 
 class _Resolver(yaml.resolver.BaseResolver):
@@ -90,6 +103,48 @@ class _Loader(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser, yaml
         _Resolver.__init__(self)
 
 
+if _CParser is not None:
+    class _CLoader(_CParser, _Constructor, _Resolver):
+        def __init__(self, stream):
+            _CParser.__init__(self, stream)
+            _Constructor.__init__(self)
+            _Resolver.__init__(self)
+else:
+    _CLoader = None
+
+
+def _count_events(loader_cls, text: str, source: str) -> bool:
+    """Count the document's nodes and nesting on the parser's events, before composing any
+    node; ConfigError beyond MAX_NODES or MAX_DEPTH. True when the document uses aliases
+    (then _check_size counts their expansion on the composed graph)."""
+    loader = loader_cls(text)
+    nodes = depth = 0
+    aliases = False
+    starts = (yaml.MappingStartEvent, yaml.SequenceStartEvent)
+    ends = (yaml.MappingEndEvent, yaml.SequenceEndEvent)
+    try:
+        while loader.check_event():
+            ev = loader.get_event()
+            if isinstance(ev, yaml.ScalarEvent):
+                nodes += 1
+            elif isinstance(ev, starts):
+                nodes += 1
+                depth += 1
+                if depth > MAX_DEPTH:
+                    raise ConfigError(f"{source}: YAML error: nested more than {MAX_DEPTH} levels deep")
+            elif isinstance(ev, ends):
+                depth -= 1
+            elif isinstance(ev, yaml.AliasEvent):
+                nodes += 1
+                aliases = True
+            if nodes > MAX_NODES:
+                raise ConfigError(f"{source}: YAML error: the document has more than {MAX_NODES:,} values "
+                                  f"(numbers, strings, lists and mappings); a mission file needs far fewer")
+    finally:
+        loader.dispose()
+    return aliases
+
+
 def show(v, limit: int = 60) -> str:
     """A value as the user wrote it (YAML words for null and booleans), at most `limit`
     characters, computed without formatting more than that (a huge value is cut first)."""
@@ -152,12 +207,25 @@ def _check_size(node, source: str) -> None:
 def yaml_value(text: str, source: str = "--set") -> Any:
     """Parse YAML text the way mission files are read (ConfigError beyond the bounds;
     yaml.YAMLError on a syntax error)."""
-    loader = _Loader(text)
+    if _CLoader is not None:
+        try:
+            return _load(_CLoader, text, source)
+        except yaml.YAMLError:
+            if len(text) > _PY_MESSAGE_BYTES:
+                raise
+        # the pure-Python parser's message (line, column and wording as PyYAML gives them)
+    return _load(_Loader, text, source)
+
+
+def _load(loader_cls, text: str, source: str) -> Any:
+    aliases = _count_events(loader_cls, text, source)
+    loader = loader_cls(text)
     try:
         node = loader.get_single_node()
         if node is None:
             return None
-        _check_size(node, source)
+        if aliases:
+            _check_size(node, source)
         return loader.construct_document(node)
     finally:
         loader.dispose()
