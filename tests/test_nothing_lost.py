@@ -19,6 +19,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from conftest import BIN, EX
@@ -578,3 +579,62 @@ def test_10_libyaml_reads_every_example_as_the_python_parser_does(path):
         pytest.skip("PyYAML without libyaml: the Python parser is the only one")
     text = path.read_text()
     assert yamlio._load(yamlio._CLoader, text, str(path)) == yamlio._load(yamlio._Loader, text, str(path))
+
+
+# ---------------------------------------------------------------- 14. damaged series in twinlift-view
+
+def _damaged(results, tmp_path, how):
+    """A copy of the c3 results folder with its series damaged (the CSV only: no Parquet)."""
+    import shutil
+
+    import pandas as pd
+    d = tmp_path / "r"
+    shutil.copytree(results, d)
+    (d / "timeseries.parquet").unlink()
+    csv = d / "timeseries.csv"
+    if how == "cut":
+        raw = csv.read_bytes()
+        csv.write_bytes(raw[:len(raw) // 2])
+    elif how in ("nan", "text"):
+        df = pd.read_csv(csv)
+        df["x4"] = float("nan") if how == "nan" else "abc"
+        df.to_csv(csv, index=False)
+    elif how == "stopped":
+        s = json.loads((d / "summary.json").read_text())
+        s["stopped"] = "yes"
+        (d / "summary.json").write_text(json.dumps(s))
+    return d
+
+
+@pytest.mark.parametrize("how,words", [
+    ("cut", ["timeseries.csv: the series ends at t = 1.", "says the run flew to 3 s: the file is cut short"]),
+    ("nan", ["timeseries.csv: column x4: no finite value in its 241 rows"]),
+    ("text", ["timeseries.csv: column x4: expected numbers, got text ('abc' in row 1)"]),
+    ("stopped", ["summary.json: stopped: expected an object (cause, kind, time_s) or null, got str"]),
+])
+def test_14_view_refuses_a_damaged_series_in_one_line(results, tmp_path, how, words):
+    d = _damaged(results, tmp_path, how)
+    before = snapshot(d)
+    rc, out, err = tool("twinlift-view", d, "--out", tmp_path / "v.html", cwd=tmp_path)
+    line = one_line(err)
+    assert rc == 2, err
+    for w in words:
+        assert w in line, line
+    assert not (tmp_path / "v.html").exists() and snapshot(d) == before
+
+
+def test_14_an_intact_csv_and_a_stopped_runs_last_step_are_shown(results, tmp_path):
+    import pandas as pd
+
+    from twinlift import ConfigError
+    from twinlift.io import view
+    d = _damaged(results, tmp_path, "none")          # the CSV alone, undamaged: shown
+    rc, out, err = tool("twinlift-view", d, "--out", tmp_path / "v.html", cwd=tmp_path)
+    assert rc == 0 and "t = 0.00 to 3.00 s" in out, err
+    # a run that stops writes up to the step before the stop (examples/heavy_load: the
+    # series ends at 4.725 s, summary flown_s 4.7375 s, step 0.0125 s): accepted; two
+    # steps short is a cut file
+    summ = {"flown_s": 4.7375, "mission": {"time_step_s": 0.0125}}
+    view.check_series(pd.DataFrame({"t": np.arange(379) * 0.0125}), summ, "s.csv")
+    with pytest.raises(ConfigError, match=r"s.csv: the series ends at t = 4.7125 s \(378 rows\) but summary.json says the run flew to 4.7375 s"):
+        view.check_series(pd.DataFrame({"t": np.arange(378) * 0.0125}), summ, "s.csv")

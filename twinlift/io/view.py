@@ -452,6 +452,9 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
         channels.append({"key": key, "label": label, "unit": unit})
 
     stopped = summary.get("stopped") or None
+    if stopped and not isinstance(stopped, dict):
+        raise ConfigError(f"summary.json: stopped: expected an object (cause, kind, time_s) or null, "
+                          f"got {type(stopped).__name__}")
     if stopped:
         stopped = {k: stopped.get(k) for k in ("cause", "kind", "time_s", "last_good_time_s")}
     prov = summary.get("provenance") or {}
@@ -516,7 +519,43 @@ def from_folder(folder) -> dict:
     if missing:
         raise ConfigError(f"{folder}: the series lacks the columns {', '.join(missing[:6])}"
                           f"{' ...' if len(missing) > 6 else ''}")
+    stopped = summary.get("stopped")
+    if stopped is not None and not isinstance(stopped, dict):
+        raise ConfigError(f"{summ_path}: stopped: expected an object (cause, kind, time_s) or null, "
+                          f"got {type(stopped).__name__}")
+    name = folder / ("timeseries.parquet" if (folder / "timeseries.parquet").is_file() else "timeseries.csv")
+    check_series(series, summary, str(name))
     return build(series, summary)
+
+
+def check_series(series, summary: dict, source: str) -> None:
+    """ConfigError (one line naming source) for a series the page would show wrongly
+    (issue 27 item 14): a column of text, a column without one finite value (it would be
+    drawn as 0), or a series that ends before the time summary.json says the run flew to
+    (a file cut short: the page would show part of the run as all of it)."""
+    import pandas as pd
+    from ..config.yamlio import show
+    flown = summary.get("flown_s")
+    dt = (summary.get("mission") or {}).get("time_step_s")
+    if isinstance(flown, (int, float)) and len(series):
+        t = pd.to_numeric(series["t"], errors="coerce").to_numpy(float)
+        t_end = float(t[np.isfinite(t)][-1]) if np.isfinite(t).any() else float("nan")
+        # a run that stops writes up to the step before the stop: 1.5 steps of slack
+        slack = 1.5 * dt if isinstance(dt, (int, float)) and dt > 0 else 1e-9 * max(1.0, abs(flown))
+        if not t_end >= flown - slack:
+            raise ConfigError(f"{source}: the series ends at t = {t_end:g} s ({len(series)} rows) but summary.json "
+                              f"says the run flew to {flown:g} s: the file is cut short (not shown: a page of "
+                              "part of the run would look like all of it)")
+    for col in series.columns:
+        v = series[col]
+        if not (pd.api.types.is_numeric_dtype(v) or pd.api.types.is_bool_dtype(v)):
+            bad = pd.to_numeric(v, errors="coerce").isna() & v.notna()
+            row = int(np.argmax(bad.to_numpy())) if bad.any() else 0
+            raise ConfigError(f"{source}: column {col}: expected numbers, got text "
+                              f"({show(v.iloc[row])} in row {row + 1})")
+        if len(v) and not np.isfinite(np.asarray(v, float)).any():
+            raise ConfigError(f"{source}: column {col}: no finite value in its {len(v)} rows (all empty or NaN); "
+                              "the series is damaged")
 
 
 # ---------------------------------------------------------------- arrays
