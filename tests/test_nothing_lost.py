@@ -638,3 +638,73 @@ def test_14_an_intact_csv_and_a_stopped_runs_last_step_are_shown(results, tmp_pa
     view.check_series(pd.DataFrame({"t": np.arange(379) * 0.0125}), summ, "s.csv")
     with pytest.raises(ConfigError, match=r"s.csv: the series ends at t = 4.7125 s \(378 rows\) but summary.json says the run flew to 4.7375 s"):
         view.check_series(pd.DataFrame({"t": np.arange(378) * 0.0125}), summ, "s.csv")
+
+
+# ---------------------------------------------------------------- 15. the cache and name lengths
+
+@pytest.mark.parametrize("sub", ["", "/sub"])
+def test_15_a_cache_that_is_a_file_is_one_line_exit_6(tmp_path, sub):
+    (tmp_path / "c3.yaml").write_text(C3)
+    (tmp_path / "afile").write_text("mine\n")
+    rc, out, err = tool("twinlift-sim", "c3.yaml", "--out", "r", "--quiet", cwd=tmp_path,
+                        env={"TWINLIFT_CACHE": str(tmp_path / "afile") + sub})
+    line = one_line(err)
+    assert rc == 6, err
+    assert line.startswith(f"twinlift-sim: TWINLIFT_CACHE={tmp_path / 'afile'}{sub}: ")
+    assert ("names a file" if not sub else f"lies below {tmp_path / 'afile'}, a file") in line
+    assert (tmp_path / "afile").read_text() == "mine\n" and not (tmp_path / "r").exists()
+
+
+def test_15_a_folder_name_too_long_is_one_line_and_the_longest_allowed_works(tmp_path):
+    (tmp_path / "c3.yaml").write_text(C3)
+    rc, out, err = tool("twinlift-sim", "c3.yaml", "--out", "a" * 300, "--quiet", cwd=tmp_path)
+    assert rc == 2, err
+    line = one_line(err)
+    assert "a folder name of 300 bytes; this file system allows 255" in line, line
+    m = int(line.rsplit("at most ", 1)[1].split()[0])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c3.yaml"]        # nothing made
+    rc, out, err = tool("twinlift-sim", "c3.yaml", "--out", "b" * m, "--quiet", cwd=tmp_path)
+    assert rc == 0, err                                     # the stated limit itself is accepted
+    assert (tmp_path / ("b" * m) / "summary.json").is_file()
+
+
+# ---------------------------------------------------------------- 16. smaller ones
+
+def test_16_elastic_k_zero_or_too_soft_names_the_stiffness(tmp_path):
+    from twinlift import ConfigError
+    from twinlift.flight import trim
+    from twinlift.model import params
+    mb = {**params.defaults(), "k2": 0.0}
+    with pytest.raises(ConfigError, match=r"^system.parameters.k2: expected a positive stiffness \(lb/ft\) with "
+                                          r"elastic cables .*, got 0$"):
+        trim.loaded_lengths(mb, "elastic")
+    mb = {**params.defaults(), "k3": 5.0}      # 16,710 lb / 5 lb/ft: thousands of ft of stretch
+    with pytest.raises(ConfigError, match=r"^system.parameters.k3: 5 lb/ft stretches cable 3 \(75.89 ft unstretched\)"):
+        trim.loaded_lengths(mb, "elastic")
+    # the defaults stretch each cable by T/k (Eq. 29), about 1 % (data/parameters.yaml): accepted
+    geo = trim.loaded_lengths(params.defaults(), "elastic")
+    assert all(0 < geo[f"l{i}"] - params.defaults()[f"l{i}"] < 0.02 * params.defaults()[f"l{i}"] for i in (1, 2, 3, 4))
+    (tmp_path / "k0.yaml").write_text("system: {cables: elastic, parameters: {k1: 0}}\n" + C3)
+    rc, _, err = tool("twinlift-trim", "k0.yaml", cwd=tmp_path, timeout=120)
+    assert rc == 2 and "system.parameters.k1: expected a positive stiffness" in one_line(err), err
+    assert "l1" not in err and "nan" not in err and "inf" not in err
+
+
+@pytest.mark.parametrize("kw,words", [
+    ({"path": "bogus"}, "Mission.run: path: expected one of 'fused', 'steps', got 'bogus'"),
+    ({"sinks": [1]}, "Mission.run: sinks[0]: expected an object with write(rows) (such as "
+                     "twinlift.io.results.CsvWriter), got int 1"),
+    ({"sinks": 3}, "Mission.run: sinks: expected a list of objects with write(rows), got int"),
+])
+def test_16_run_refuses_a_bad_path_or_sink_before_the_trim(tmp_path, monkeypatch, kw, words):
+    from twinlift import ConfigError
+    from twinlift.flight.mission import Mission
+    (tmp_path / "c3.yaml").write_text(C3)
+    m = Mission.from_yaml(tmp_path / "c3.yaml")
+
+    def no_trim(*a, **k):
+        raise AssertionError("the trim ran before the arguments were checked")
+    monkeypatch.setattr(Mission, "prepare", no_trim)
+    with pytest.raises(ConfigError) as exc:
+        m.run(**kw)
+    assert str(exc.value) == words

@@ -53,9 +53,25 @@ _CPU = None
 
 
 def cache_dir() -> Path:
-    """The cache folder: $TWINLIFT_CACHE, default ~/.cache/twinlift."""
+    """The cache folder: $TWINLIFT_CACHE, default ~/.cache/twinlift. InstallationError (one
+    line, exit status 6) when it, or the nearest of its parents that exists, is not a
+    folder (issue 27 item 15: a file named by TWINLIFT_CACHE ended in an internal error)."""
     d = os.environ.get("TWINLIFT_CACHE")
-    return Path(d) if d else Path.home() / ".cache" / "twinlift"
+    p = Path(d) if d else Path.home() / ".cache" / "twinlift"
+    for q in (p, *p.parents):
+        try:
+            if not q.exists():
+                continue
+            if q.is_dir():
+                break
+        except OSError:
+            break                                        # e.g. a name too long: the build reports it
+        from ..errors import InstallationError
+        where = f"TWINLIFT_CACHE={d}" if d else f"the compile cache {p}"
+        what = "names a file" if q == p else f"lies below {q}, a file"
+        raise InstallationError(f"{where}: {what}, expected a folder for the compile cache "
+                                f"({'set TWINLIFT_CACHE to a folder, or unset it for ~/.cache/twinlift' if d else 'move the file away, or set TWINLIFT_CACHE to a folder'})")
+    return p
 
 
 def sources(everything: bool = False, root: Path = _PACKAGE) -> list[Path]:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import signals
-from ..errors import FailureKind, RunFailure
+from ..errors import ConfigError, FailureKind, RunFailure
 from ..io import results
 from ..model import system
 from . import simulate
@@ -38,6 +38,28 @@ class Flight:
 
 
 
+#: the step loops fly() can use: the fused chunk loop or one call per step (twinlift-sim --path)
+PATHS = ("fused", "steps")
+
+
+def check_arguments(path, sinks, what: str = "fly") -> tuple:
+    """The sinks as a tuple, or ConfigError (one line) for a path not in PATHS or a sink
+    without a write(rows) method (issue 27 item 16: path="bogus" flew the step loop,
+    sinks=[1] ended in an AttributeError after the trim)."""
+    if not isinstance(path, str) or path not in PATHS:
+        raise ConfigError(f"{what}: path: expected one of {', '.join(map(repr, PATHS))}, got {path!r}")
+    try:
+        sinks = tuple(sinks)
+    except TypeError:
+        raise ConfigError(f"{what}: sinks: expected a list of objects with write(rows), "
+                          f"got {type(sinks).__name__}") from None
+    for k, sink in enumerate(sinks):
+        if not callable(getattr(sink, "write", None)):
+            raise ConfigError(f"{what}: sinks[{k}]: expected an object with write(rows) (such as "
+                              f"twinlift.io.results.CsvWriter), got {type(sink).__name__} {sink!r:.40}")
+    return sinks
+
+
 def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> Flight:
     """Fly a prepared mission (a twinlift.flight.mission.Setup, from Mission.prepare).
     sinks: objects with write(rows) (e.g. results.CsvWriter), fed each chunk's rows;
@@ -47,6 +69,7 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     it) and, when the run is complete or interrupted, a last row with the state it ended in
     and the control the controller would apply there: a 112-s mission at 0.0125 s has 8,961
     rows, from t = 0 to t = 112 s."""
+    sinks = check_arguments(path, sinks)
     st = setup.stepper
     K = st.chunk
     drive = st.structure.plant.drive

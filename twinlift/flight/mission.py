@@ -33,7 +33,7 @@ from ..errors import ConfigError, TrimError
 from ..model import equations, params as mb_params, system
 from ..model.structure import Plant, Structure
 from . import simulate, trim as twin_trim
-from .fly import fly
+from .fly import check_arguments, fly
 
 
 class Mission:
@@ -298,6 +298,7 @@ class Mission:
         (Run.raise_for_failure() raises it); the trim's failure raises TrimError.
         controller: fly this law instead of the mission's (as :meth:`with_controller`)."""
         from .run import Run
+        sinks = check_arguments(path, sinks, "Mission.run")     # before the trim
         if controller is not None:
             if setup is not None:
                 raise ConfigError("Mission.run: give a controller or a prepared setup, not both")

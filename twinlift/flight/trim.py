@@ -44,7 +44,7 @@ from ..model import geometry, params as mb_params, system
 from ..model.structure import Structure
 from .. import signals
 from ..aero import uh60
-from ..errors import TrimError
+from ..errors import ConfigError, TrimError
 
 DEG = math.pi / 180
 CONTROL_NAMES = signals.CONTROL_NAMES
@@ -151,10 +151,27 @@ def loaded_lengths(mb: dict, cables: str) -> dict:
     (a fixed point: the bridle tensions depend on the stretched geometry)."""
     if cables != "elastic":
         return dict(mb)
+    from ..vocabulary import PARAM_RANGES
+    for i in (1, 2, 3, 4):  # issue 27 item 16: k = 0 was reported as "l1 ... got inf"
+        if not mb[f"k{i}"] > 0:
+            raise ConfigError(f"system.parameters.k{i}: expected a positive stiffness (lb/ft) with elastic "
+                              f"cables (system.cables: elastic; Eq. 29 divides the tension by it), got {mb[f'k{i}']:g}")
     geo = dict(mb)
+    top = PARAM_RANGES["lc"][1]
     for _ in range(8):
-        T = geometry.static_tensions(geo)
+        try:
+            T = geometry.static_tensions(geo)
+        except ValueError as exc:  # the stretched bridle no longer closes (geometry's message)
+            soft = min((1, 2, 3, 4), key=lambda i: mb[f"k{i}"])
+            raise ConfigError(f"system.parameters.k{soft}: the cables' static stretch (T / k, Eq. 29) leaves "
+                              f"no hanging configuration ({exc}); expected stiffer cables") from None
         new = {f"l{i}": mb[f"l{i}"] + T[i - 1] / mb[f"k{i}"] for i in (1, 2, 3, 4)}
+        for i in (1, 2, 3, 4):
+            if not new[f"l{i}"] <= top:
+                raise ConfigError(f"system.parameters.k{i}: {mb[f'k{i}']:g} lb/ft stretches cable {i} "
+                                  f"({mb[f'l{i}']:g} ft unstretched) by {T[i - 1] / mb[f'k{i}']:.4g} ft under "
+                                  f"its static tension of {T[i - 1]:,.0f} lb, beyond a cable's {top:g} ft; "
+                                  "expected a stiffer cable")
         done = max(abs(new[k] - geo[k]) for k in new) < 1e-12
         geo.update(new)
         if done:

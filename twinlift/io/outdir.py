@@ -94,6 +94,17 @@ def is_results_folder(folder) -> bool:
     return (Path(folder) / RECORD).is_file()
 
 
+def _existing_parent(p: Path) -> Path:
+    """The nearest existing folder at or above p (for the file system's limits)."""
+    for q in (p, *p.parents):
+        try:
+            if q.is_dir():
+                return q
+        except OSError:
+            continue
+    return Path("/")
+
+
 class OutputFolder:
     """One run's access to a results folder (see the module docstring)."""
 
@@ -109,8 +120,28 @@ class OutputFolder:
         self.committed: list[str] = []
 
     # ------------------------------------------------------------ set-up
+    def _check_name_length(self) -> None:
+        """ConfigError (one line) when the folder's name, or that of its staging folder
+        .NAME.partial-PID beside it, is longer than the file system allows (issue 27 item
+        15: a 300-character name ended in an internal error)."""
+        try:
+            limit = os.pathconf(_existing_parent(self.final.parent), "PC_NAME_MAX")
+        except (OSError, ValueError):
+            limit = 255                                  # POSIX NAME_MAX of ext4, xfs, tmpfs
+        n = len(os.fsencode(self.final.name))
+        # the longer of .NAME.partial-PID (a PID of up to 7 digits: Linux's pid_max is at most
+        # 4,194,304) and .NAME.twinlift-lock, so the limit does not depend on this process's PID
+        extra = max(len("..partial-") + max(7, len(str(os.getpid()))), len(os.fsencode(self._lock_path.name)) - n)
+        if n + extra > limit:
+            name = self.final.name
+            shown = name if len(name) <= 40 else name[:20] + "..." + name[-10:]
+            raise ConfigError(f"{self.what} {shown}: a folder name of {n} bytes; this file system allows "
+                              f"{limit} and twinlift needs {extra} more for the staging folder beside it "
+                              f"(.NAME.partial-PID): choose a name of at most {limit - extra} bytes")
+
     def __enter__(self) -> "OutputFolder":
         final = self.final
+        self._check_name_length()
         if final.exists() and not final.is_dir():
             raise ConfigError(f"{self.what} {self.given}: exists and is not a folder")
         if final.is_dir() and not self.overwrite and any(final.iterdir()):
