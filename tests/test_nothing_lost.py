@@ -708,3 +708,25 @@ def test_16_run_refuses_a_bad_path_or_sink_before_the_trim(tmp_path, monkeypatch
     with pytest.raises(ConfigError) as exc:
         m.run(**kw)
     assert str(exc.value) == words
+
+
+def test_16_the_wind_words_the_docs_offer_are_the_schemas():
+    """docs/mission.md offered `shear: power` and the schema refused it: every shear and
+    controller_knows word of its table validates, and the schema's words are all offered."""
+    import re
+    import typing
+
+    import yaml
+
+    from twinlift import config
+    from twinlift.config import schema
+    text = (Path(__file__).parents[1] / "docs" / "mission.md").read_text()
+    shear = re.search(r"shear: ([a-z/]+)", text).group(1).split("/")
+    knows_row = next(ln for ln in text.splitlines() if ln.startswith("| `atmosphere.controller_knows`"))
+    knows = re.findall(r"`([a-z]+)`", knows_row.split("|")[2])
+    assert set(shear) == set(typing.get_args(schema.Wind.model_fields["shear"].annotation))
+    assert set(knows) == set(typing.get_args(schema.Atmosphere.model_fields["controller_knows"].annotation))
+    base = yaml.safe_load(C3)
+    for s in shear:
+        for k in knows:
+            config.parse({**base, "atmosphere": {"wind": {"speed_kt": 10, "shear": s}, "controller_knows": k}}, "d")
