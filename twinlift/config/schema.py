@@ -543,6 +543,13 @@ class Controller(_Strict):
     kind: ControllerKind = "paper"
     law: Optional[str] = Field(None, max_length=MAX_STRING, pattern=LAW_PATTERN)
     parameters: dict[str, Number] = Field(default_factory=dict)
+    #: sample and hold (twinlift.control.timing): the law's output computed at this rate
+    #: (Hz; it must divide the step rate 1 / time_step_s) and held between samples; None:
+    #: every step
+    rate_hz: Optional[Number] = Field(None, gt=0)
+    #: the computation delay (s, a whole number of time steps): the plant gets the law's
+    #: output this long after it was computed; None: none
+    delay_s: Optional[Number] = Field(None, ge=0, le=10.0)
 
     @model_validator(mode="after")
     def _law(self):
@@ -583,6 +590,9 @@ class Sensors(_Strict):
     seed: int = Field(0, ge=0, le=2 ** 63 - 1)
     noise: SensorNoise = Field(default_factory=SensorNoise)
     bias: SensorBias = Field(default_factory=SensorBias)
+    #: the measurement's delay (s, a whole number of time steps, twinlift.control.timing):
+    #: the law sees the state of this long ago plus the error of its own step
+    delay_s: Number = Field(0.0, ge=0, le=10.0)
 
 
 class Failure(_Strict):
@@ -638,6 +648,24 @@ class FlightPlan(_Strict):
     @classmethod
     def _cparams(cls, v):
         return check_param_values(v)
+
+    @model_validator(mode="after")
+    def _timing(self):
+        from .. import timebase as timing
+        dt = self.time_step_s
+        checks = [(("controller", "rate_hz"), self.controller.rate_hz, timing.every_of),
+                  (("controller", "delay_s"), self.controller.delay_s, timing.steps_of),
+                  (("sensors", "delay_s"), None if self.sensors is None else self.sensors.delay_s, timing.steps_of)]
+        for where, value, of in checks:
+            if value is None:
+                continue
+            try:
+                k = of(value, dt, f"with time_step_s = {dt:g} s")
+                if of is timing.steps_of:
+                    timing.line_length(k)
+            except ValueError as e:
+                raise At(where, str(e)) from None
+        return self
 
     @model_validator(mode="after")
     def _times(self):

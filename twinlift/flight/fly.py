@@ -94,7 +94,10 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     def chunk(s, t, final=False):
         yc, ycd, ycdd = gen(t)
         airs = setup.air(t)
-        sens = {} if not st.structure.sensors else {"sensors": setup.sensors.errors(np.rint(t / setup.dt))}
+        steps = np.rint(t / setup.dt)
+        sens = {} if not st.structure.sensors else {"sensors": setup.sensors.errors(steps)}
+        if setup.timing is not None:
+            sens.update(setup.timing.inputs(steps))
         S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, const, **sens)
         out = simulate.split_outputs(OUT)
         out["sigma_min"], out["rank_D"] = singular_values(out["D"])

@@ -164,7 +164,30 @@ class Mission:
         s, m = self.config.system, self.config.mission
         return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model, s.engines.model), integrator=m.integrator,
                          plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor,
-                         controller=self.controller, sensors=m.sensors is not None)
+                         controller=self.controller, sensors=m.sensors is not None, **self._lines())
+
+    def _lines(self) -> dict:
+        """The structure's delay lines (twinlift.control.timing) of mission.controller.rate_hz,
+        delay_s and mission.sensors.delay_s: absent, none."""
+        from ..control import timing
+        m = self.config.mission
+        out = {}
+        if m.controller.rate_hz is not None or m.controller.delay_s is not None:
+            out["control_line"] = timing.line_length(timing.steps_of(m.controller.delay_s or 0.0, m.time_step_s, "delay_s"))
+        if m.sensors is not None and m.sensors.delay_s:
+            out["sensor_line"] = timing.line_length(timing.steps_of(m.sensors.delay_s, m.time_step_s, "delay_s"))
+        return out
+
+    def timing(self):
+        """The per-step inputs of the structure's delay lines (twinlift.control.timing.Timing)."""
+        from ..control import timing
+        m, st = self.config.mission, self.structure
+        ctl = m.controller
+        return timing.Timing(
+            every=1 if ctl.rate_hz is None else timing.every_of(ctl.rate_hz, m.time_step_s, "rate_hz"),
+            delay=timing.steps_of(ctl.delay_s or 0.0, m.time_step_s, "delay_s"), control_line=st.control_line,
+            sensor_delay=0 if m.sensors is None else timing.steps_of(m.sensors.delay_s, m.time_step_s, "delay_s"),
+            sensor_line=st.sensor_line)
 
     @property
     def parameters(self) -> dict:
@@ -273,6 +296,7 @@ class Mission:
         setup.commands = setup.command_generator()
         from ..control.sensors import Sensors
         setup.sensors = Sensors.of(c)
+        setup.timing = self.timing()
         setup.air = air_data.provider(setup)
         setup.warnings = preflight_warnings(setup)
         for w in setup.warnings:
@@ -341,6 +365,7 @@ class Setup:
     prepare_seconds: float = 0.0
     air: object = None            # air.points.Provider: the air each body meets
     sensors: object = None        # control.sensors.Sensors: the measurement errors (None: the true state)
+    timing: object = None         # control.timing.Timing: the delay lines' per-step inputs (None: no lines)
     commands: object = None       # control.commands.Commands
     warnings: list = field(default_factory=list)
 

@@ -79,12 +79,20 @@ STEP_SIZES = {"s": NS, "cmd": NCMD, "air": signals.AIR.size, "sensor": signals.N
 
 def carried_layout(structure: Structure) -> signals.Layout:
     """The carried state s of a structure's step: signals.CARRIED, then the states of its
-    controller's law, if it has any (twinlift.control.interface)."""
+    controller's law, if it has any (twinlift.control.interface), then the delay lines of
+    the control and of the measurement, if any (twinlift.control.timing: newest first)."""
+    from ..control import timing
     ctl = structure.controller
-    if ctl is None or ctl.n_states == 0:
+    extra = []
+    if ctl is not None and ctl.n_states:
+        extra.append(("controller_states", tuple(ctl.layout()[1].names)))
+    if structure.control_line is not None:
+        extra.append(("control_line", signals.NU * timing.slots(structure.control_line)))
+    if structure.sensor_line:
+        extra.append(("sensor_line", signals.NX * timing.slots(structure.sensor_line)))
+    if not extra:
         return signals.CARRIED
-    return signals.Layout([*((n, signals.CARRIED.block_size(n)) for n in signals.CARRIED.block_names),
-                           ("controller_states", tuple(ctl.layout()[1].names))])
+    return signals.Layout([*((n, signals.CARRIED.block_size(n)) for n in signals.CARRIED.block_names), *extra])
 
 
 def run_constants(structure: Structure) -> signals.Layout:
@@ -100,20 +108,42 @@ def run_constants(structure: Structure) -> signals.Layout:
                            for b in RUN_CONSTANTS.block_names])
 
 
+def extra_inputs(structure: Structure | None) -> tuple:
+    """The per-step inputs of a structure's components after the air: "sensor" (the
+    measurement error, signals.STATE, internal units: twinlift.control.sensors) when it has
+    sensors, "hold" (the control line's flag and delay, twinlift.control.timing) and
+    "sensor_hold" (the measurement line's delay) when it has those lines."""
+    if structure is None:
+        return ()
+    return tuple(n for n, on in (("sensor", structure.sensors), ("hold", structure.control_line is not None),
+                                 ("sensor_hold", bool(structure.sensor_line))) if on)
+
+
 def step_inputs(structure: Structure | None = None) -> tuple:
-    """The step's inputs of a structure: STEP_INPUTS, with the measurement error "sensor"
-    (signals.STATE, internal units: twinlift.control.sensors) after the air when the
-    structure has sensors."""
-    if structure is None or not structure.sensors:
+    """The step's inputs of a structure: STEP_INPUTS, with the :func:`extra_inputs` after
+    the air."""
+    extra = extra_inputs(structure)
+    if not extra:
         return STEP_INPUTS
-    return ("s", *PER_STEP, "sensor", *RUN_CONSTANTS.block_names)
+    return ("s", *PER_STEP, *extra, *RUN_CONSTANTS.block_names)
+
+
+def extra_sizes(structure: Structure) -> dict:
+    """{name: rows} of the structure's :func:`extra_inputs`."""
+    sizes = {"sensor": signals.NX}
+    if structure.control_line is not None:
+        sizes["hold"] = structure.control_line + 2
+    if structure.sensor_line:
+        sizes["sensor_hold"] = structure.sensor_line + 1
+    return {n: sizes[n] for n in extra_inputs(structure)}
 
 
 def _step_sizes(structure: Structure | None) -> dict:
-    if structure is None or structure.controller is None:
+    if structure is None:
         return STEP_SIZES
     rc = run_constants(structure)
-    return {**STEP_SIZES, "s": carried_layout(structure).size, "control_vector": rc.block_size("control_vector")}
+    return {**STEP_SIZES, **extra_sizes(structure), "s": carried_layout(structure).size,
+            "control_vector": rc.block_size("control_vector")}
 
 
 def _step_symbols(kind, structure: Structure | None = None) -> dict:
@@ -140,8 +170,13 @@ def carried_state(structure: Structure, x, u, a, rho, air_plant=None) -> np.ndar
         power = np.array(f["wrench"](x, u, z, a, rho, air)[1]).ravel()
         d = drivetrain.initial_state(power, system.aero_tables(np.asarray(a, float))[0], rho)
     s = np.r_[np.asarray(x, float), np.asarray(u, float), np.zeros(signals.NY), r, d]
-    if carried_layout(structure) is not signals.CARRIED:  # the law's own states, at their initial values
+    if structure.controller is not None and structure.controller.n_states:  # the law's own, at their initial values
         s = np.r_[s, structure.controller.initial_states()]
+    from ..control import timing
+    if structure.control_line is not None:  # the lines hold the trim: the run starts at rest
+        s = np.r_[s, np.tile(np.asarray(u, float), timing.slots(structure.control_line))]
+    if structure.sensor_line:
+        s = np.r_[s, np.tile(np.asarray(x, float), timing.slots(structure.sensor_line))]
     return s
 
 
@@ -461,11 +496,12 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     are carried."""
     own = structure is not None and structure.controller is not None
     sensed = structure is not None and structure.sensors
-    sym = _step_symbols(ca.MX, structure if own or sensed else None)
+    extra = extra_inputs(structure)
+    sym = _step_symbols(ca.MX, structure if own or extra else None)
     s, cmd, air, rho, dt = sym["s"], sym["cmd"], sym["air"], sym["rho"], sym["dt"]
     p, a = sym["plant_parameters"], sym["plant_aero"]
     pc, ac, c = sym["controller_parameters"], sym["controller_aero"], sym["control_vector"]
-    inputs = step_inputs(structure if sensed else None)
+    inputs = step_inputs(structure if extra else None)
     ins, names = [sym[n] for n in inputs], list(inputs)
     if h_sizes is not None:
         h = ca.MX.sym("h", sum(h_sizes))
@@ -480,14 +516,25 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
     sv = signals.CARRIED.unpack(s)
     x, u_prev, xi, r = sv["x"], sv["u_prev"], sv["xi"], sv["r"]
     ai = signals.AIR.unpack(air)
-    x_law = x + sym["sensor"] if sensed else x   # what the law sees: the measured state
+    carried = carried_layout(structure) if structure is not None else signals.CARRIED
+    cv = carried.unpack(s) if carried is not signals.CARRIED else {}
+    from ..control import timing
+    x_seen, lines_next = x, []
+    if "sensor_hold" in extra:  # the measurement's delay line: x_{j-k}
+        x_seen, nxt = timing.line(x, cv["sensor_line"], 1.0, sym["sensor_hold"], structure.sensor_line, signals.NX)
+        lines_next.append(("sensor_line", nxt))
+    x_law = x_seen + sym["sensor"] if sensed else x_seen   # what the law sees: the measured state
     if own:
-        cs = s[signals.CARRIED.size:]
+        cs = cv.get("controller_states", ca.MX(0, 1))
         u, u_in, u_out, dd, y, ydot, v, fstar, D, sat, cs_next = law_f(x_law, u_prev, xi, cmd, ai["controller"], pc,
                                                                        ac, rho, c, cs)
     else:
         u, u_in, u_out, dd, y, ydot, v, fstar, D, sat = law_f(x_law, u_prev, xi, cmd, ai["controller"], pc, ac, rho,
                                                               c)
+    if "hold" in extra:  # the control's sample and hold and its delay line: what the plant gets
+        hold = sym["hold"]
+        u, nxt = timing.line(u, cv["control_line"], hold[0], hold[1:], structure.control_line, signals.NU)
+        lines_next.insert(0, ("control_line", nxt))
     d, drive_out = sv["drive"], ca.MX.zeros(len(signals.DRIVE_OUT))
     if drive:
         xn, d, drift, (_, T, flap, f_load, len_err, power), drive_out = drive_plant_step(
@@ -496,7 +543,7 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
         xn, r, drift, (_, T, flap, f_load, len_err, power) = plant_step(first_f, rest_f, dynamic, x, u, u_prev,
                                                                       ai["plant"], p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(cmd)["yc"]
-    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r, d, *([cs_next] if own else []))
+    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r, d, *([cs_next] if own else []), *(v_ for _, v_ in lines_next))
     out = ca.vertcat(u, u_in, u_out, dd, T, flap, y, ydot, v, fstar, f_load, len_err, sat,
                      ca.reshape(D, -1, 1), power, drift, drive_out)
     return ca.Function(name, ins, [s_next, out], names, ["s_next", "out"])
@@ -586,6 +633,10 @@ def pack_constants(constants, layout: signals.Layout = RUN_CONSTANTS) -> np.ndar
     return k
 
 
+#: the Stepper's argument of a per-step input of a component (extra_inputs)
+_ARG = {"sensor": "sensors"}
+
+
 @dataclass
 class Stepper:
     """The compiled control step of a structure (twinlift.model.structure.Structure) and
@@ -645,19 +696,23 @@ class Stepper:
         const = rc.unpack(k)
         names = rc.block_names
         acc = self.step.mapaccum("steps", K, [0], [0])
-        sens = [ca.MX.sym("sensors", signals.NX, K)] if self.structure.sensors else []
-        args = [s0, cmds, airs, *sens] + [ca.repmat(const[n], 1, K) for n in names]
+        self.extra = extra_sizes(self.structure)
+        ex = [ca.MX.sym(_ARG.get(n, n), m, K) for n, m in self.extra.items()]
+        args = [s0, cmds, airs, *ex] + [ca.repmat(const[n], 1, K) for n in names]
         if self.par is not None:
             args.append(ca.repmat(self.par.call({n: const[n] for n in names})["h"], 1, K))
         S, OUT = acc(*args)
-        self.fused = ca.Function(f"fused_{name}_{K}", [s0, cmds, airs, *sens, k], [S, OUT],
-                                 ["s0", "cmds", "airs", *(["sensors"] if sens else []), "constants"], ["s", "out"])
+        self.fused = ca.Function(f"fused_{name}_{K}", [s0, cmds, airs, *ex, k], [S, OUT],
+                                 ["s0", "cmds", "airs", *(_ARG.get(n, n) for n in self.extra), "constants"],
+                                 ["s", "out"])
 
-    def run_steps(self, s0, cmds, airs, constants, sensors=None):
+    def run_steps(self, s0, cmds, airs, constants, sensors=None, hold=None, sensor_hold=None):
         """Step-by-step path: (states after each step (NS x K), outputs (NOUT x K)).
         constants: the run constants (:func:`pack_constants`: RUN_CONSTANTS packed, or by name);
-        sensors: the measurement errors (48 x K) of a structure with sensors."""
-        sens = self._sensors(sensors, cmds.shape[1])
+        sensors: the measurement errors (48 x K) of a structure with sensors; hold,
+        sensor_hold: the delay lines' per-step inputs (twinlift.control.timing.Timing.inputs;
+        default: a sample every step, no delay)."""
+        ex = self._extras(cmds.shape[1], sensors=sensors, hold=hold, sensor_hold=sensor_hold)
         const = self.run_constants.unpack(pack_constants(constants, self.run_constants))
         args = [const[n] for n in self.run_constants.block_names]
         K = cmds.shape[1]
@@ -666,20 +721,30 @@ class Stepper:
         s = np.asarray(s0, float)
         h = () if self.par is None else (self.par.call(const)["h"],)
         for j in range(K):
-            s_next, out = self.step(s, cmds[:, j], airs[:, j], *([sens[:, j]] if sens is not None else []), *args, *h)
+            s_next, out = self.step(s, cmds[:, j], airs[:, j], *(e[:, j] for e in ex), *args, *h)
             s = np.array(s_next).ravel()
             S[:, j] = s
             OUT[:, j] = np.array(out).ravel()
         return S, OUT
 
-    def _sensors(self, sensors, K):
-        if not self.structure.sensors:
-            if sensors is not None:
-                raise ValueError("measurement errors given to a step without sensors (Structure.sensors False)")
-            return None
-        return np.zeros((signals.NX, K)) if sensors is None else np.asarray(sensors, float)
+    def _extras(self, K, **given):
+        """The per-step inputs of the structure's components (extra_inputs), in order."""
+        out = []
+        for n, m in self.extra.items():
+            v = given.pop(_ARG.get(n, n))
+            if v is None:
+                v = np.zeros((m, K))
+                if n != "sensor":  # a sample every step, no delay
+                    v[0] = 1.0
+                    if n == "hold":
+                        v[1] = 1.0
+            out.append(np.asarray(v, float))
+        for n, v in given.items():
+            if v is not None:
+                raise ValueError(f"{n} given to a step without it ({self.structure.name()})")
+        return out
 
-    def run_fused(self, s0, cmds, airs, constants, sensors=None):
+    def run_fused(self, s0, cmds, airs, constants, sensors=None, hold=None, sensor_hold=None):
         """Fused path: whole chunks in one compiled call (the last chunk padded). constants:
         as for :meth:`run_steps`.
 
@@ -691,8 +756,8 @@ class Stepper:
         K = cmds.shape[1]
         S = np.empty((self.carried.size, K))
         OUT = np.empty((NOUT, K))
-        sens = self._sensors(sensors, K)
-        s_in, cmd_in, air_in, *sen_in, const_in = b.ins
+        ex = self._extras(K, sensors=sensors, hold=hold, sensor_hold=sensor_hold)
+        s_in, cmd_in, air_in, *ex_in, const_in = b.ins
         s_out, o_out = b.outs
         s_in[:, 0] = s0
         const_in[:, 0] = pack_constants(constants, self.run_constants)
@@ -700,9 +765,9 @@ class Stepper:
             n = min(self.chunk, K - j0)
             cmd_in[:, :n] = cmds[:, j0:j0 + n]
             air_in[:, :n] = airs[:, j0:j0 + n]
-            if sens is not None:
-                sen_in[0][:, :n] = sens[:, j0:j0 + n]
-                sen_in[0][:, n:] = 0.0
+            for e, e_in in zip(ex, ex_in):
+                e_in[:, :n] = e[:, j0:j0 + n]
+                e_in[:, n:] = 0.0 if e is ex[0] and "sensor" in self.extra else e[:, j0 + n - 1:j0 + n]
             if n < self.chunk:
                 cmd_in[:, n:] = cmds[:, j0 + n - 1:j0 + n]
                 air_in[:, n:] = airs[:, j0 + n - 1:j0 + n]

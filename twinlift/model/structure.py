@@ -154,6 +154,11 @@ class Structure:
     outputs: Outputs = "paper"
     controller: object = None
     sensors: bool = False
+    #: the control's delay line (twinlift.control.timing; mission.controller.rate_hz,
+    #: delay_s): None (the law's output applied at once) or its length in steps
+    control_line: object = None
+    #: the measurement's delay line (mission.sensors.delay_s): 0 (none) or its length in steps
+    sensor_line: int = 0
 
     def __post_init__(self):
         if not isinstance(self.plant, Plant):
@@ -173,17 +178,23 @@ class Structure:
         flapping = "dynamic" if p.dynamic else self.plant_flapping
         name = f"step_{p.cables}_{self.integrator}_{flapping}_{self.controller_rotor}_{self.outputs}"
         name = name if self.controller is None else f"{name}_{self.controller.ident()}"
-        return f"{name}_sensed" if self.sensors else name
+        name = f"{name}_sensed" if self.sensors else name
+        name = name if self.control_line is None else f"{name}_held{self.control_line}"
+        return name if not self.sensor_line else f"{name}_sdelay{self.sensor_line}"
 
     def key(self) -> str:
         """The compile cache's key of the step: the plant's key, then every other field
         (``;integrator=paper;plant_flapping=lagged;...``)."""
         rest = [f"{f.name}={getattr(self, f.name)}" for f in dataclasses.fields(self)
-                if f.name not in ("plant", "controller", "sensors")]
+                if f.name not in ("plant", "controller", "sensors", "control_line", "sensor_line")]
         if self.controller is not None:
             rest.append(f"controller={self.controller.key()}")
         if self.sensors:
             rest.append("sensors=True")
+        if self.control_line is not None:
+            rest.append(f"control_line={self.control_line}")
+        if self.sensor_line:
+            rest.append(f"sensor_line={self.sensor_line}")
         return ";".join([self.plant.key(), *rest])
 
     def replace(self, **changes) -> "Structure":
