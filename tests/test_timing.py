@@ -87,11 +87,64 @@ def test_sample_and_hold_is_piecewise_constant(lift):
     ("mission.controller.rate_hz", 30, "expected a rate that divides the step rate 80 Hz"),
     ("mission.controller.rate_hz", 160, "expected a rate that divides the step rate 80 Hz"),
     ("mission.controller.delay_s", 0.02, "expected a whole number of time steps (0.0125 s), got 0.02 s"),
-    ("mission.controller.delay_s", 4.0, "at most 256"),
+    ("mission.controller.delay_s", 4.0, "expected a delay of at most 256 time steps, got 320"),
+    ("mission.sensors", {"delay_s": 0.03}, "expected a whole number of time steps (0.0125 s), got 0.03 s"),
 ])
 def test_refused_with_one_line(lift, key, value, words):
     from twinlift.errors import ConfigError
     with pytest.raises(ConfigError) as e:
         lift.with_overrides({key: value})
     msg = str(e.value)
-    assert "\n" not in msg and key.split(".", 1)[1] in msg and words in msg, msg
+    where = key.split(".", 1)[1] + (".delay_s" if key == "mission.sensors" else "")
+    assert "\n" not in msg and where in msg and words in msg, msg
+
+
+def _state(run) -> np.ndarray:
+    """The series' true state (K x 48), internal units (rad, rad/s)."""
+    from twinlift import signals
+    from twinlift.io import results
+    x = run.series[list(signals.STATE)].to_numpy().copy()
+    x[:, results._angle_rows()] /= results.RAD2DEG
+    return x
+
+
+def _outputs(x) -> np.ndarray:
+    """Eq. 50's outputs (K x 14) of states (K x 48), the generated function, in the series'
+    units (deg for the angles)."""
+    from twinlift import signals
+    from twinlift.model import equations
+    y = np.array(equations.fn("outputs").map(x.shape[0])(x[:, :signals.NX1].T)).T
+    y[:, list(signals.OUTPUT_ANGLES)] *= 180 / np.pi
+    return y
+
+
+def test_a_sensor_delay_of_k_steps_shows_the_law_the_state_of_k_steps_before(lift):
+    """mission.sensors.delay_s = 3 dt with noise: the outputs the law computed (the series'
+    y_ columns) at step j are Eq. 50's outputs of the true state of step j - 3 (the trim's
+    before) plus the measurement error of step j (Sensors.errors), recomputed here from the
+    series' state columns; a delay of 4 steps is the same compiled step."""
+    from twinlift import signals
+    from twinlift.control.sensors import Sensors
+    dt = lift.config.mission.time_step_s
+    noise = {"position_ft": 0.01, "attitude_deg": 0.01}
+    runs = {k: lift.with_overrides({"mission.sensors": {"seed": 3, "noise": noise, "delay_s": k * dt}}).run()
+            for k in (3, 4)}
+    assert runs[3].setup.structure.sensor_line == 4 and runs[3].setup.structure.key() == runs[4].setup.structure.key()
+    for k, run in runs.items():
+        assert run.complete
+        x = _state(run)
+        n = x.shape[0]
+        past = np.vstack([np.tile(run.setup.trim.x, (k, 1)), x[:n - k]])
+        e = Sensors(3, noise).errors(np.arange(n)).T
+        y = run.series[[f"y_{o}" for o in signals.OUTPUTS]].to_numpy()
+        assert np.abs(y - _outputs(past + e)).max() < 1e-9
+        assert np.abs(y - _outputs(x + e)).max() > 1e-4   # not the state of its own step
+
+
+def test_sensor_delay_zero_is_the_sensors_run(lift):
+    """mission.sensors.delay_s 0 adds no line: the run is the one with the same sensors."""
+    noise = {"position_ft": 0.01}
+    a = lift.with_overrides({"mission.sensors": {"seed": 1, "noise": noise}}).run()
+    b = lift.with_overrides({"mission.sensors": {"seed": 1, "noise": noise, "delay_s": 0}}).run()
+    assert b.setup.structure.sensor_line == 0 and b.setup.structure.key() == a.setup.structure.key()
+    assert np.array_equal(a.series.to_numpy(), b.series.to_numpy(), equal_nan=True)
