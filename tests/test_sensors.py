@@ -14,7 +14,9 @@ NOISE = {"position_ft": 0.1, "velocity_fps": 0.1, "attitude_deg": 0.05, "rate_dp
 
 
 def _diff(a, b) -> float:
-    return max(float(np.nanmax(np.abs(a[c].to_numpy() - b[c].to_numpy()))) for c in a.columns)
+    """The largest difference of the columns both series have (a run with sensors has the
+    measured_ ones too)."""
+    return max(float(np.nanmax(np.abs(a[c].to_numpy() - b[c].to_numpy()))) for c in a.columns if c in b.columns)
 
 
 @pytest.fixture(scope="module")
@@ -47,6 +49,9 @@ def test_sensors_without_error_fly_the_true_states_run(hover):
     run = hover.with_overrides({"mission.sensors": {"seed": 1}}).run()
     assert run.setup.structure.sensors and run.complete
     assert _diff(run.series, hover.run().series) == 0.0
+    from twinlift import signals
+    s = run.series
+    assert np.array_equal(s[[f"measured_{n}" for n in signals.STATE]].to_numpy(), s[list(signals.STATE)].to_numpy())
 
 
 def test_noise_is_reproducible_by_seed_and_changes_the_run(hover):
@@ -67,3 +72,39 @@ def test_noise_is_reproducible_by_seed_and_changes_the_run(hover):
     assert _diff(a.series, clean) > 1e-6
     s = a.series
     assert float(np.hypot(s["x4"] - s["x4"].iloc[0], s["y4"] - s["y4"].iloc[0]).max()) < 1.0
+
+
+def test_the_series_adds_the_measured_state_when_sensors_are_on(hover):
+    """With mission.sensors the series keeps the true state and adds measured_<state> (its
+    state's unit), the state the law saw: Eq. 50's outputs of the measured columns are the
+    y_ columns the law computed (within 1e-9 ft, deg), with noise and a 2-step delay, and
+    the measured columns are the true state of 2 steps before plus Sensors.errors; without
+    sensors there are no such columns."""
+    from twinlift import signals
+    from twinlift.io import results
+    from twinlift.model import equations
+    from twinlift.control.sensors import Sensors
+    plain = hover.run()
+    assert not any(c.startswith("measured_") for c in plain.series.columns)
+    dt = hover.config.mission.time_step_s
+    run = hover.with_overrides({"mission.sensors": {"seed": 5, "noise": NOISE, "delay_s": 2 * dt}}).run()
+    s = run.series
+    meas = [f"measured_{n}" for n in signals.STATE]
+    assert list(s.columns[-len(meas):]) == meas
+    units = s.attrs["units"]
+    assert units["measured_phi1"] == units["phi1"] == "deg" and units["measured_p4"] == "deg/s"
+    assert units["measured_z4"] == "ft (z down)" and units["measured_xd2"] == "ft/s"
+    xm = s[meas].to_numpy()
+    x = s[list(signals.STATE)].to_numpy()
+    ang = results._angle_rows()
+    e = Sensors(5, NOISE).errors(np.arange(len(s))).T
+    e[:, ang] *= results.RAD2DEG
+    trim = run.setup.trim.x.copy()
+    trim[ang] *= results.RAD2DEG
+    past = np.vstack([np.tile(trim, (2, 1)), x[:-2]])
+    assert np.abs(xm - (past + e)).max() < 1e-9
+    xr = xm.copy()
+    xr[:, ang] /= results.RAD2DEG
+    y = np.array(equations.fn("outputs").map(len(s))(xr[:, :signals.NX1].T)).T
+    y[:, list(signals.OUTPUT_ANGLES)] *= results.RAD2DEG
+    assert np.abs(y - s[[f"y_{o}" for o in signals.OUTPUTS]].to_numpy()).max() < 1e-9

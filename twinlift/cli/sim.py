@@ -83,7 +83,8 @@ def _run(args) -> int:
                 loading.join()  # before the CSV writer's fork
                 if "csv" in o.formats:
                     writer = results.CsvWriter(out.path("timeseries.csv"),
-                                               names=results.columns(mission.structure.plant.drive))
+                                               names=results.columns(mission.structure.plant.drive,
+                                                                                     mission.structure.sensors))
                     sinks.append(writer)
                 try:
                     run = mission.run(progress=None if args.quiet else ProgressBar(), stop=sig.stop, sinks=sinks,

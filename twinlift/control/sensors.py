@@ -67,6 +67,19 @@ class Sensors:
             self._blocks[b] = rng.standard_normal((BLOCK, signals.NX))
         return self._blocks[b]
 
+    def measured(self, X, steps, carried=None, delay: int = 0) -> np.ndarray:
+        """The state the law saw at each step (48 x K, internal units): the true state of
+        ``delay`` steps before (X: the carried states at the steps' starts, whose
+        ``sensor_line`` block of the layout ``carried`` holds the past states, newest first;
+        twinlift.control.timing) plus the error of its step, the same sum as the step's."""
+        X = np.asarray(X, float)
+        if delay == 0:
+            x = X[:signals.NX]
+        else:
+            line = X[carried.slice("sensor_line")]
+            x = line[(delay - 1) * signals.NX:delay * signals.NX]
+        return x + self.errors(steps)
+
     def errors(self, steps) -> np.ndarray:
         """e_k (48 x K) of the steps' indices k."""
         steps = np.asarray(steps, int).ravel()

@@ -88,7 +88,7 @@ class Run:
         if self._series is None:
             import pandas as pd
             df = pd.DataFrame(self.flight.data, columns=list(self.flight.columns))
-            df.attrs["units"] = dict(results.column_units(results.DRIVE_COLS[0] in self.flight.columns))
+            df.attrs["units"] = dict(results.units_of(self.flight.columns))
             self._series = df
         return self._series
 

@@ -45,14 +45,18 @@ POWER_COLS = ["P_mr_1", "P_tr_1", "P_mr_2", "P_tr_2"]
 #: the drive train's columns (system.engines other than none; signals.DRIVE_OUT): the
 #: main-rotor speeds (rad/s) and the power available (hp)
 DRIVE_COLS = list(signals.DRIVE_OUT)
+#: the measured state (mission.sensors: what the law saw, twinlift.control.sensors), after
+#: the others, only when the mission has sensors: ``measured_`` + each STATE name
+MEASURED_COLS = [f"measured_{n}" for n in STATE_COLS]
 #: the air point that stands for each body in the wind columns
 WIND_POINTS = ("fus_1", "fus_2", "bar", "load")
 
 
-@functools.lru_cache(maxsize=2)
-def columns(drive: bool = False) -> tuple:
+@functools.lru_cache(maxsize=4)
+def columns(drive: bool = False, measured: bool = False) -> tuple:
     """The series' column names, in order (timeseries.csv's header); drive: the plant has
-    the rotor speed as a state (structure.Plant.drive), whose DRIVE_COLS come last."""
+    the rotor speed as a state (structure.Plant.drive), whose DRIVE_COLS come next;
+    measured: the mission has sensors (structure.Structure.sensors), MEASURED_COLS last."""
     cols = ["t"] + STATE_COLS + ["T1", "T2", "T3", "T4"] + CONTROL_COLS + ["xbar_c", "ybar_c", "z4_c"]
     cols += [f"y_{n}" for n in OUTPUT_NAMES] + [f"yc_{n}" for n in OUTPUT_NAMES]
     cols += FLAP_COLS + [f"sas_{c}" for c in CONTROL_COLS] + [f"out_{c}" for c in CONTROL_COLS]
@@ -62,6 +66,8 @@ def columns(drive: bool = False) -> tuple:
     cols += WIND_COLS + POWER_COLS
     if drive:
         cols += DRIVE_COLS
+    if measured:
+        cols += MEASURED_COLS
     return tuple(cols)
 
 
@@ -74,9 +80,10 @@ def _is_rate(name: str) -> bool:
     return name[:1] in "pqr" and name[1:].isdigit()
 
 
-@functools.lru_cache(maxsize=2)
-def column_units(drive: bool = False) -> dict:
-    """{column: unit} of the series of columns(drive) (also the Parquet column metadata)."""
+@functools.lru_cache(maxsize=4)
+def column_units(drive: bool = False, measured: bool = False) -> dict:
+    """{column: unit} of the series of columns(drive, measured) (also the Parquet column
+    metadata); a measured_ column has its state's unit."""
     u = {"t": "s"}
     for n in STATE_COLS:
         u[n] = "deg" if _is_angle(n) else "deg/s" if _is_rate(n) else "ft/s" if n.startswith(("xd", "yd", "zd")) \
@@ -106,7 +113,15 @@ def column_units(drive: bool = False) -> dict:
         u[n] = "hp"
     if drive:
         u.update({"omega_mr_1": "rad/s", "omega_mr_2": "rad/s", "P_avail_1": "hp", "P_avail_2": "hp"})
+    if measured:
+        u.update({m: u[n] for m, n in zip(MEASURED_COLS, STATE_COLS)})
     return u
+
+
+def units_of(names) -> dict:
+    """column_units of a series with these column names."""
+    names = set(names)
+    return column_units(DRIVE_COLS[0] in names, MEASURED_COLS[0] in names)
 
 
 @functools.lru_cache(maxsize=1)
@@ -114,10 +129,11 @@ def _angle_rows() -> np.ndarray:
     return np.array([_is_angle(n) or _is_rate(n) for n in STATE_COLS])
 
 
-def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False) -> np.ndarray:
+def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False, measured=None) -> np.ndarray:
     """The series' rows (K x ncols) of a chunk: times, states at each step's start, the
     step outputs (split), commands, the plant's air input (AIR.size x K); drive: with the
-    drive train's columns (columns(drive))."""
+    drive train's columns (columns(drive)); measured: the state the law saw (48 x K,
+    internal units), with MEASURED_COLS (columns(drive, True))."""
     x = X[:signals.NX].copy()
     x[_angle_rows()] *= RAD2DEG
     ang = list(signals.OUTPUT_ANGLES)
@@ -134,8 +150,13 @@ def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False) -> np.ndarray:
             np.abs(out["drift"]).max(axis=0)[None, :], out["saturated"], wind, out["power"] / HP]
     if drive:
         cols.append(out["drive"])
+    if measured is not None:
+        xm = np.array(measured, float)
+        xm[_angle_rows()] *= RAD2DEG
+        cols.append(xm)
     M = np.vstack(cols)
-    assert M.shape[0] == len(columns(drive)), (M.shape, len(columns(drive)))
+    n = len(columns(drive, measured is not None))
+    assert M.shape[0] == n, (M.shape, n)
     return M.T
 
 
@@ -324,7 +345,7 @@ def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None, na
     import pyarrow as pa
     import pyarrow.parquet as pq
     names = columns() if names is None else names
-    units = column_units(DRIVE_COLS[0] in names)
+    units = units_of(names)
     fields = [pa.field(n, pa.float64(), metadata={"unit": units[n]}) for n in names]
     meta = {k: json.dumps(v) for k, v in (metadata or {}).items()}
     meta[PANDAS_ATTRS] = json.dumps({"units": {n: units[n] for n in names}})
@@ -391,5 +412,5 @@ def read_series(folder):
         df = pd.read_csv(csv_path)
     else:
         raise FileNotFoundError(f"{folder}: no timeseries.parquet or timeseries.csv")
-    df.attrs["units"] = {k: v for k, v in column_units(True).items() if k in df.columns}
+    df.attrs["units"] = {k: v for k, v in column_units(True, True).items() if k in df.columns}
     return df
