@@ -148,3 +148,24 @@ def test_sensor_delay_zero_is_the_sensors_run(lift):
     b = lift.with_overrides({"mission.sensors": {"seed": 1, "noise": noise, "delay_s": 0}}).run()
     assert b.setup.structure.sensor_line == 0 and b.setup.structure.key() == a.setup.structure.key()
     assert np.array_equal(a.series.to_numpy(), b.series.to_numpy(), equal_nan=True)
+
+
+def test_a_law_with_states_of_its_own_behind_the_lines(lift):
+    """examples/custom_law.py (a law with an integral state of its own) at 40 Hz with a
+    2-step computation delay and a 1-step sensor delay: its states and both lines share the
+    carried state; the plant's input at step j is the law's output held at the last sample
+    at or before j - 2, rebuilt from the series as above."""
+    import sys
+    from conftest import ROOT
+    sys.path.insert(0, str(ROOT / "examples"))
+    import custom_law
+    from twinlift.control.interface import Controller
+    dt = lift.config.mission.time_step_s
+    m = lift.with_overrides({"mission.controller.rate_hz": 40, "mission.controller.delay_s": 2 * dt,
+                             "mission.sensors": {"seed": 0, "delay_s": dt}})
+    run = m.run(controller=Controller(custom_law.build))
+    st = run.setup.structure
+    assert run.complete and st.controller.n_states > 0 and st.control_line == 4 and st.sensor_line == 4
+    law, u = _law_and_plant(run)
+    j = np.arange(2, u.shape[0])
+    assert np.abs(u[2:] - law[2 * ((j - 2) // 2)]).max() < 1e-12

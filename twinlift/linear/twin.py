@@ -663,6 +663,10 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
         from ..errors import ConfigError
         raise ConfigError("linearize_step: the rotor-speed states of system.engines are not linearized here; "
                           "use system.engines.model: none")
+    if st.structure.control_line is not None or st.structure.sensor_line:
+        from ..errors import ConfigError
+        raise ConfigError("linearize_step: the delay lines of mission.controller.rate_hz / delay_s and "
+                          "mission.sensors.delay_s are not linearized here; linearize the mission without them")
     parts = simulate.step_parts(st.structure)
     law_f, first_f, rest_f = parts.functions()
     s = ca.MX.sym("s", simulate.NS)
