@@ -76,6 +76,12 @@ def test_sample_and_hold_is_piecewise_constant(lift):
     assert np.array_equal(u, u[4 * (j // 4)])
     assert np.abs(u[::4] - law[::4]).max() < 1e-12
     assert np.abs(np.diff(u[::4], axis=0)).max() > 1e-6   # it does move between samples
+    from twinlift import compiled
+    misses = len(compiled.LOG.misses)
+    r10 = lift.with_overrides({"mission.controller.rate_hz": 10}).run()   # another rate: nothing compiles
+    assert len(compiled.LOG.misses) == misses
+    law, u = _law_and_plant(r10)
+    assert np.array_equal(u, u[8 * (j // 8)]) and np.abs(u[::8] - law[::8]).max() < 1e-12
     dt = lift.config.mission.time_step_s
     both = lift.with_overrides({"mission.controller.rate_hz": 20, "mission.controller.delay_s": 2 * dt}).run()
     law, u = _law_and_plant(both)
