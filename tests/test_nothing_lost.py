@@ -231,9 +231,7 @@ def test_2_a_failing_overwrite_keeps_a_complete_campaign_byte_identical(complete
 
 @pytest.mark.slow
 @pytest.mark.parametrize("delay_s, samples", [
-    pytest.param(3.0, 40, marks=pytest.mark.xfail(reason="a Ctrl-C about 3 s in (the cluster starting) is not always "
-                                                         "honoured: the campaign flies on and completes (issue 27, open; "
-                                                         "docs/robustness.md section 14, item 2)", strict=False)),
+    (1.5, 40), (3.0, 40), (4.5, 40),   # starting the cluster (a Ctrl-C then is kept pending until it stands)
     (8.0, 400)])   # starting the cluster; warming up
 def test_2_an_overwrite_interrupted_before_any_sample_keeps_the_campaign(complete_campaign, tmp_path, delay_s, samples):
     import yaml

@@ -179,21 +179,23 @@ def _quiet_dask():
 
 @contextlib.contextmanager
 def _workers_ignore_sigint():
-    """SIGINT ignored while the embedded workers are spawned: they inherit it (a process
-    started with SIGINT ignored keeps it so), so Ctrl-C in a terminal, which reaches the
-    whole process group, stops the campaign through this process alone (it cancels, closes
-    the cluster, writes what is done) instead of killing the workers mid-sample with a
-    traceback each. Workers that the nanny restarts later ignore it through the preload
-    twinlift.campaign.worker.dask_setup. (A Ctrl-C during these 1-2 s is lost.)"""
+    """SIGINT blocked in this thread while the embedded cluster is built: its IO-loop thread,
+    created here, inherits the mask, and so do the worker processes it spawns (a signal mask
+    survives fork and exec), so Ctrl-C in a terminal, which reaches the whole process group,
+    stops the campaign through this process alone (it cancels, closes the cluster, writes
+    what is done) instead of killing the workers mid-sample with a traceback each. A Ctrl-C
+    that arrives while the cluster starts stays pending and reaches this process's handler
+    (StopFlag) when the mask is lifted: it is not lost. Workers that the nanny restarts later
+    are spawned by the same blocked thread, and the preload twinlift.campaign.worker.dask_setup
+    ignores SIGINT as well."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    old = signal.getsignal(signal.SIGINT)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, old if old is not None else signal.SIG_DFL)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
 @contextlib.contextmanager
