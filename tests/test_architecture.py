@@ -221,7 +221,7 @@ def test_import_twinlift_stays_light():
             "print([m for m in ('numpy', 'casadi', 'pandas', 'scipy', 'matplotlib') if m in sys.modules])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT).stdout
     mods, heavy = out.splitlines()
-    assert mods == str(["twinlift", "twinlift._legacy", "twinlift.errors", "twinlift.version"]), mods
+    assert mods == str(["twinlift", "twinlift._early", "twinlift._legacy", "twinlift.errors", "twinlift.version"]), mods
     assert heavy == "[]"
 
 

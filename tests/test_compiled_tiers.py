@@ -225,3 +225,20 @@ def test_a_library_installed_while_the_O0_one_was_loaded_is_used_at_once(tiered,
     x = [0.3, -1.2, 2.5]
     np.testing.assert_array_equal(np.array(f(x)).ravel(), np.array(compiled.compile_cached(
         "tier_probe", "probe", _parts)(x)).ravel())
+
+
+def test_a_folder_in_place_of_the_O1_library_is_one_line_not_a_rebuild_every_run(tiered):
+    """Issue 27 item 15: a folder where the -O1 library belongs used to make every run rebuild and
+    fall back to the VM; now it is named in one line (InstallationError, exit 6) and left alone."""
+    from twinlift.errors import InstallationError, one_line
+    cache, lib0, lib1, loaded = tiered
+    lib1.mkdir(parents=True)
+    (lib1 / "mine.txt").write_text("a user's\n")
+    for tier0 in (True, False):
+        with pytest.raises(InstallationError) as err:
+            compiled.compile_cached("tier_probe", "probe", _parts, tiered=tier0)
+        line = one_line(err.value)
+        assert line.startswith(f"{lib1}: a folder stands where the compile cache keeps a compiled function"), line
+        assert "\n" not in str(err.value)
+    assert (lib1 / "mine.txt").read_text() == "a user's\n"         # not removed
+    assert not lib0.exists()                                         # nothing built before the refusal

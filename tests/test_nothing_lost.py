@@ -734,3 +734,85 @@ def test_16_the_wind_words_the_docs_offer_are_the_schemas():
     for s in shear:
         for k in knows:
             config.parse({**base, "atmosphere": {"wind": {"speed_kt": 10, "shear": s}, "controller_knows": k}}, "d")
+
+
+def test_16_the_page_is_written_without_pillow(results, tmp_path):
+    """matplotlib needs Pillow; without it the replay still works, its tensions in a plain ramp (said)."""
+    import shutil
+    r = tmp_path / "r"
+    shutil.copytree(results, r)
+    code = ("import sys; sys.modules['PIL'] = None\n"
+            "from twinlift.cli import view\n"
+            f"sys.argv = ['twinlift-view', {str(r)!r}]\n"
+            "view.main()\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert "plain blue-to-red ramp" in p.stderr and "Traceback" not in p.stderr
+    page = (r / "view.html").read_text()
+    assert page.count("<html") == 1 and len(page) > 100_000
+
+
+def test_16_a_run_pickles_and_an_unpickled_setup_is_refused_in_one_line(tmp_path):
+    import pickle
+    import twinlift
+    (tmp_path / "c3.yaml").write_text(C3)
+    m = twinlift.Mission.from_yaml(tmp_path / "c3.yaml")
+    run = m.run()
+    back = pickle.loads(pickle.dumps(run))
+    assert np.array_equal(back.data, run.data) and list(back.flight.columns) == list(run.flight.columns)
+    assert json.dumps(back.summary, sort_keys=True, default=str) == json.dumps(run.summary, sort_keys=True, default=str)
+    assert run.setup.stepper is not None                    # pickling the Run left the live one whole
+    with pytest.raises(twinlift.ConfigError, match="it was unpickled"):
+        m.run(setup=back.setup)
+
+
+def test_16_a_fifo_is_read_from_its_writer_and_a_silent_one_is_refused(tmp_path, monkeypatch):
+    import threading
+    from twinlift import ConfigError
+    from twinlift.config import yamlio
+    fifo = tmp_path / "m.yaml"
+    os.mkfifo(fifo)
+
+    def writer():
+        time.sleep(0.5)
+        with open(fifo, "w") as fh:
+            fh.write(C3)
+    t = threading.Thread(target=writer)
+    t.start()
+    assert yamlio.read_yaml(fifo)["mission"]["end_time_s"] == 3       # what the writer sent
+    t.join()
+    monkeypatch.setattr(yamlio, "PIPE_SILENCE_S", 1.0)
+    t0 = time.monotonic()
+    with pytest.raises(ConfigError, match=r"m.yaml: a pipe that gave nothing for 1 s"):
+        yamlio.read_yaml(fifo)                                           # no writer: refused, not blocked
+    assert time.monotonic() - t0 < 10
+    with pytest.raises(ConfigError, match="not a regular file"):
+        yamlio.read_yaml("/dev/null")
+
+
+def test_16_a_one_step_run_says_why_it_has_no_figures(tmp_path):
+    (tmp_path / "one.yaml").write_text("mission: {end_time_s: 0.0125, segments: []}\n")
+    rc, out, err = tool("twinlift-sim", "one.yaml", "--out", "r", "--quiet", cwd=tmp_path)
+    assert rc == 0, err
+    assert "no figures: the run has 1 step(s)" in err
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert "1 step(s)" in summary["figures_skipped"] and not list((tmp_path / "r").glob("*.png"))
+
+
+@pytest.mark.parametrize("prog, sig, code", [("twinlift-trim", signal.SIGINT, 130),
+                                             ("twinlift-equations", signal.SIGTERM, 143)])
+def test_16_a_signal_while_a_tool_starts_is_one_line(tmp_path, prog, sig, code):
+    """The signal arrives once `import twinlift` has run but before the tool's main() (the
+    ~0.3 s of imports that printed a 15-line traceback); a plain script keeps Python's own."""
+    body = ("import os, signal, sys, time\n"
+            "import twinlift\n"
+            f"os.kill(os.getpid(), {int(sig)})\n"
+            "time.sleep(20)\n"
+            "print('not stopped')\n")
+    p = subprocess.run([sys.executable, "-c", f"import sys; sys.argv[0] = {prog!r}\n" + body],
+                       capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert p.returncode == code, p.stderr
+    assert p.stderr.strip() == f"{prog}: interrupted by {signal.Signals(sig).name}"
+    q = subprocess.run([sys.executable, "-c", body.replace(str(int(sig)), str(int(signal.SIGINT)))],
+                       capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert q.returncode == -signal.SIGINT and "KeyboardInterrupt" in q.stderr   # not a twinlift tool: untouched

@@ -20,6 +20,7 @@ Units inside the package are the paper's: ft, slug, s, lb, rad; z points down. D
 knots and height-up appear only at the user's edge (mission files, CLI output, CSV, plots).
 """
 
+from . import _early  # noqa: F401 - first: Ctrl-C while a console script starts is one line
 from . import _legacy
 from .errors import (ConfigError, InfeasibleError, InstallationError, Interrupted, OutputError, RunFailure,
                      TrimError, TwinliftError, UnknownNameError)

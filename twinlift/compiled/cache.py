@@ -39,7 +39,7 @@ from .. import notices
 from ..errors import InstallationError
 from . import background
 from .build import FLAGS, RECIPE, TIER0_FLAGS, Parts, build_library, build_lock, compiler, default_flags, lock_busy
-from .keys import cache_dir, digest, install, record_path, source_key, verified
+from .keys import cache_dir, digest, install, record_path, source_key, usable_entry, verified
 
 
 @dataclass
@@ -77,7 +77,7 @@ def _load(lib: Path, name: str, key: str, expect: ca.Function | None = None):
 def library_path(name: str, recipe_key: str, cc: str, flags: tuple) -> tuple[Path, str]:
     """(the cache's library for compile_cached(name, recipe_key, ...), its key)."""
     key = digest(name, recipe_key, source_key(), ca.__version__, cc, " ".join(flags), RECIPE, flags=flags)
-    return cache_dir() / f"{name}_{key}.so", key
+    return usable_entry(cache_dir() / f"{name}_{key}.so"), key
 
 
 class _Once:
@@ -232,7 +232,7 @@ def cached_function(name: str, recipe_key: str, build) -> ca.Function:
     the structure (never numbers) and a hash of every runtime source (a rebuild is cheap);
     a damaged entry is rebuilt."""
     key = digest(name, recipe_key, source_key(everything=True), ca.__version__, "serialized")
-    path = cache_dir() / f"{name}_{key}.casadi"
+    path = usable_entry(cache_dir() / f"{name}_{key}.casadi")
     if verified(path, name, key) is None:
         try:
             return ca.Function.load(str(path))
@@ -265,7 +265,7 @@ def compile_function(f: ca.Function, flags=None, expand: bool = True) -> ca.Func
         return f
     fl = tuple(flags) if flags is not None else default_flags()
     key = digest(f.name(), recipe, ca.__version__, cc, " ".join(fl), flags=fl)
-    lib = cache_dir() / f"{f.name()}_{key}.so"
+    lib = usable_entry(cache_dir() / f"{f.name()}_{key}.so")
     g = _load(lib, f.name(), key)
     if g is None:
         with build_lock(lib):

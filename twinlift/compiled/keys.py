@@ -159,6 +159,19 @@ def record_path(entry: Path) -> Path:
     return entry.with_name(entry.name + ".json")
 
 
+def usable_entry(entry: Path) -> Path:
+    """entry, after checking that nothing but a cache file stands at its name: a folder (or a
+    FIFO, a socket) there is not twinlift's and would make every run rebuild and fall back to
+    CasADi's VM; InstallationError (one line) names it. Returns entry."""
+    if entry.exists() and not entry.is_file():
+        from ..errors import InstallationError
+        what = "a folder" if entry.is_dir() else "not a regular file"
+        raise InstallationError(f"{entry}: {what} stands where the compile cache keeps a compiled function; "
+                                "twinlift did not make it and does not remove it: move it away, or set "
+                                "TWINLIFT_CACHE to another folder")
+    return entry
+
+
 def verified(entry: Path, name: str, key: str) -> str | None:
     """None if entry is the file its record says (name, key, size, sha256), else why not
     ("missing" when there is no entry)."""

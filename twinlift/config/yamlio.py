@@ -19,7 +19,11 @@ Differences from PyYAML's safe loader, each to avoid a silently wrong or a hung 
 
 from __future__ import annotations
 
+import os
 import re
+import select
+import stat
+import time
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +32,9 @@ import yaml
 from ..errors import ConfigError
 
 MAX_FILE_BYTES = 1_000_000      # a mission file is a few kB; 1 MB leaves room for long routes
+#: how long a pipe given as the file (a FIFO, a shell's <(...)) may stay silent (s): engineering
+#: choice, far longer than a generator needs to start, short enough not to look hung
+PIPE_SILENCE_S = 10.0
 MAX_NODES = 200_000             # nodes of the document after alias expansion
 MAX_DEPTH = 50                  # nesting levels
 _PY_MESSAGE_BYTES = 200_000     # engineering choice: the pure-Python re-parse for a message stays under ~2 s
@@ -242,6 +249,11 @@ def read_yaml(path) -> Any:
         raise ConfigError(f"{path}: cannot read it ({exc.strerror or exc})") from None
     if path.is_dir():
         raise ConfigError(f"{path}: is a folder, expected a mission file (YAML)")
+    mode = path.stat().st_mode
+    if stat.S_ISFIFO(mode):
+        return _parse(_read_pipe(path), path)
+    if not stat.S_ISREG(mode):
+        raise ConfigError(f"{path}: is not a regular file (a device or a socket), expected a mission file (YAML)")
     if size > MAX_FILE_BYTES:
         raise ConfigError(f"{path}: {size:,} bytes, more than a mission file may have "
                           f"({MAX_FILE_BYTES:,} bytes)")
@@ -250,12 +262,55 @@ def read_yaml(path) -> Any:
             raw = fh.read(MAX_FILE_BYTES + 1)
         if len(raw) > MAX_FILE_BYTES:  # a file that grew, or a device
             raise ConfigError(f"{path}: more than {MAX_FILE_BYTES:,} bytes, more than a mission file may have")
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read it ({exc.strerror or exc})") from None
+    return _parse(raw, path)
+
+
+def _read_pipe(path: Path) -> bytes:
+    """The bytes a pipe (FIFO) gives until its writer closes it, at most MAX_FILE_BYTES + 1;
+    ConfigError when it stays silent for PIPE_SILENCE_S (a FIFO no one writes to would
+    otherwise block for ever)."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read it ({exc.strerror or exc})") from None
+    chunks, n, last = [], 0, time.monotonic()
+    try:
+        while n <= MAX_FILE_BYTES:
+            ready, _, _ = select.select([fd], [], [], 0.2)
+            if ready:
+                try:
+                    b = os.read(fd, 65536)
+                except BlockingIOError:
+                    b = None
+                if b == b"" and n > 0:
+                    break                         # the writer closed it: the whole document
+                if b:
+                    chunks.append(b)
+                    n += len(b)
+                    last = time.monotonic()
+                    continue
+                time.sleep(0.05)                  # no writer (yet): EOF at once on a FIFO
+            if time.monotonic() - last > PIPE_SILENCE_S:
+                raise ConfigError(f"{path}: a pipe that gave {'nothing' if n == 0 else f'{n:,} bytes and then nothing'} "
+                                  f"for {PIPE_SILENCE_S:g} s; expected a mission file (YAML), or a pipe whose writer "
+                                  "sends it and closes")
+    finally:
+        os.close(fd)
+    raw = b"".join(chunks)
+    if len(raw) > MAX_FILE_BYTES:
+        raise ConfigError(f"{path}: more than {MAX_FILE_BYTES:,} bytes, more than a mission file may have")
+    return raw
+
+
+def _parse(raw: bytes, path: Path) -> Any:
+    """read_yaml's document of the bytes read from path."""
+    try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ConfigError(f"{path}: expected a text file (UTF-8), got undecodable bytes at "
                           f"position {exc.start}") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read it ({exc.strerror or exc})") from None
     try:
         return yaml_value(text, str(path))
     except yaml.YAMLError as exc:

@@ -329,6 +329,9 @@ class Mission:
             return self.with_controller(controller).run(progress, stop, sinks, path)
         t0 = time.perf_counter()
         setup = self.prepare() if setup is None else setup
+        if setup.stepper is None:
+            raise ConfigError("Mission.run: setup: this Setup has no compiled step (it was unpickled: the compiled "
+                              "step is not pickled); prepare it again with Mission.prepare() (a cache hit, no compile)")
         if progress is True:
             from ..io.progress import ProgressBar
             progress = ProgressBar()
@@ -368,6 +371,15 @@ class Setup:
     timing: object = None         # control.timing.Timing: the delay lines' per-step inputs (None: no lines)
     commands: object = None       # control.commands.Commands
     warnings: list = field(default_factory=list)
+
+    def __getstate__(self) -> dict:
+        """For pickling (a Run sent between processes, kept with pickle or joblib): everything
+        but the compiled step, a CasADi external that cannot be pickled; an unpickled Setup
+        has stepper None and Mission.run refuses it in one line (Mission.prepare builds the
+        step again from the compile cache)."""
+        state = dict(self.__dict__)
+        state["stepper"] = None
+        return state
 
     def command_generator(self):
         """A fresh command generator (its heading filter starts at the trim)."""

@@ -143,6 +143,11 @@ class Run:
                 names += plots.save(self.figures(), out.stage, figure_format, dpi)
             except OutputError as exc:
                 figure_error = exc
+        elif figures:
+            from .. import notices
+            notices.notice(f"twinlift: no figures: the run has {self.flight.steps} step(s) and a time history "
+                           "needs at least two samples (summary.json says figures_skipped)")
+            self.summary["figures_skipped"] = f"{self.flight.steps} step(s): a time history needs at least two samples"
         if view:
             self.view(out.path("view.html"))
             names.append("view.html")

@@ -321,9 +321,23 @@ def _nice_range(lo: float, hi: float, step: float) -> tuple[float, float]:
     return float(lo2), float(hi2)
 
 
+#: the tension palette's ends (RGB) when matplotlib cannot be imported (a broken install, e.g.
+#: Pillow missing): a plain blue-to-red ramp, said in a notice
+FALLBACK_TENSION_RAMP = ((0.19, 0.33, 0.85), (0.85, 0.16, 0.11))
+
+
 def _tension_colors() -> list:
-    from matplotlib import colormaps
+    """The page's tension palette: TENSION_CMAP from matplotlib, or, when matplotlib cannot
+    be imported, a linear ramp between FALLBACK_TENSION_RAMP's ends (the page still works)."""
     name, a, b, n = TENSION_CMAP
+    try:
+        from matplotlib import colormaps
+    except ImportError as exc:
+        from .. import notices
+        notices.notice(f"twinlift: matplotlib cannot be imported ({type(exc).__name__}: {str(exc)[:80]}); the replay "
+                       "colours the tensions with a plain blue-to-red ramp instead of its colormap")
+        lo, hi = FALLBACK_TENSION_RAMP
+        return [[round(lo[i] + (hi[i] - lo[i]) * k / (n - 1), 4) for i in range(3)] for k in range(n)]
     cmap = colormaps[name]
     return [[round(float(c), 4) for c in cmap(a + (b - a) * k / (n - 1))[:3]] for k in range(n)]
 
