@@ -23,7 +23,7 @@ words (tests/test_structure.py checks both).
    ControllerRotor CONTROLLER_ROTORS mission.controller_rotor quasi_steady, frozen (the law's S)
    Outputs        OUTPUT_SETS       (none: Python only)      paper (Eq. 50), attachment (the trim's
                                                              hold loop: attachment points for c.g.s)
-   ControllerKind CONTROLLER_KINDS  mission.controller.kind  paper (Eqs. 50-58), lqr, custom
+   ControllerKind CONTROLLER_KINDS  mission.controller.kind  paper (Eqs. 50-58), lqr, robust, custom
                                                              (twinlift.control.interface)
    ============== ================= ======================== =====================================
 
@@ -61,7 +61,7 @@ Integrator = Literal["paper", "rk4"]
 PlantFlapping = Literal["lagged", "physical"]
 ControllerRotor = Literal["quasi_steady", "frozen"]
 Outputs = Literal["paper", "attachment"]
-ControllerKind = Literal["paper", "lqr", "custom"]
+ControllerKind = Literal["paper", "lqr", "robust", "custom"]
 
 CABLES: tuple = get_args(Cables)
 ROTOR_MODELS: tuple = get_args(RotorModel)

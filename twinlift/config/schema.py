@@ -536,7 +536,8 @@ class Controller(_Strict):
     """`mission.controller`: which law flies the mission (twinlift.control.interface).
 
     kind: paper (Eqs. 50-58 with mission.gains), lqr (twinlift.control.lqr, designed about
-    the mission's trim) or custom (law: a user's CasADi law). parameters: the law's own
+    the mission's trim), robust (twinlift.control.robust: Eqs. 56-58 with integral action on
+    the load and the headings and a disturbance observer) or custom (law: a user's CasADi law). parameters: the law's own
     numbers by name (inputs of the compiled step: a change recompiles nothing); their
     names are checked against the law's when the mission is prepared."""
 

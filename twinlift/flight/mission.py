@@ -114,7 +114,7 @@ class Mission:
 
     def with_controller(self, controller) -> "Mission":
         """The same mission flown by another law: a twinlift.control.interface.Controller (a
-        custom law: ``Controller(build, parameters={...})``), "lqr" or "paper"
+        custom law: ``Controller(build, parameters={...})``), "lqr", "robust" or "paper"
         (docs/controllers.md). The mission file's mission.controller is then ignored."""
         m = Mission(self.config, self.source, self._document, self.base_dir)
         m._controller, m._given_controller = _resolve_controller(controller, self), True
@@ -124,7 +124,7 @@ class Mission:
     def controller(self):
         """The law that flies the mission: None for the paper's (mission.controller.kind paper),
         else a twinlift.control.interface.Controller (with_controller's, or the file's:
-        kind lqr, or custom with its law loaded from mission.controller.law)."""
+        kind lqr, robust (twinlift.control.robust), or custom with its law loaded from mission.controller.law)."""
         if self._controller is _FROM_FILE:
             self._controller = _file_controller(self)
         return self._controller
@@ -430,10 +430,13 @@ def _resolve_controller(controller, mission):
     if controller == "lqr":
         from ..control import lqr
         return lqr.controller()
+    if controller == "robust":
+        from ..control import robust
+        return robust.controller()
     if isinstance(controller, interface.Controller):
         return controller
     raise ConfigError(f"{mission.source}: with_controller: expected a twinlift.control.interface.Controller, "
-                      f"'lqr' or 'paper', got {controller!r}")
+                      f"'lqr', 'robust' or 'paper', got {controller!r}")
 
 
 def _file_controller(mission):
@@ -447,6 +450,9 @@ def _file_controller(mission):
         if c.kind == "lqr":
             from ..control import lqr
             return lqr.controller(c.parameters)
+        if c.kind == "robust":
+            from ..control import robust
+            return robust.controller(c.parameters)
         base = Path(mission.source).parent if not mission.source.startswith("<") else Path.cwd()
         law, path = interface.load_law(c.law, base)
         return interface.Controller(law, kind="custom", parameters=c.parameters, origin=c.law,

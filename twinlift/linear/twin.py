@@ -621,6 +621,10 @@ class StepLinearization:
     x0: np.ndarray
     input_names: tuple = tuple(signals.CONTROLS)
     output_names: tuple = OUTPUT_NAMES
+    #: the nonlinear step that Phi, Gamma linearize: (s, d) -> (s_next, outputs), s the whole
+    #: carried state (simulate.carried_layout: then the law's own states), from s0 (the trim)
+    step: object = None
+    s0: np.ndarray = None
 
     @property
     def A(self) -> np.ndarray:
@@ -679,9 +683,10 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     air[signals.AIR.slice("plant")] = op.air_plant
     air[signals.AIR.slice("controller")] = op.air_controller
     ai = signals.AIR.unpack(air)
-    own = () if st.structure.controller is None else (ca.MX(0, 1),)  # a law of its own (no states of its own)
-    if own and st.structure.controller.n_states:
-        raise ConfigError("linearize_step: a law with states of its own is not linearized here")
+    ctl = st.structure.controller
+    nc = ctl.n_states if ctl is not None else 0
+    cs = ca.MX.sym("cs", nc)
+    own = () if ctl is None else (cs,)   # a law of its own: its states (if any) are states of the step
     res = law_f(x, u_prev, xi, op.cmd, ai["controller"], pc, ac, rho, c, *own)
     u = res[0] + d
     y = res[4]
@@ -690,30 +695,38 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     xn, rn, _, (_, T, *_) = simulate.plant_step(first_f, rest_f, st.structure.plant.dynamic, x, u, u_prev, ai["plant"],
                                                 p, a, rho, dt, r)
     yc = signals.COMMAND.unpack(op.cmd)["yc"]
-    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), rn, sv["drive"])  # no drive train here: carried
+    s_next = ca.vertcat(xn, u, xi + dt * (yc - y), rn, sv["drive"], *((res[10],) if nc else ()))  # no drive train: carried
+    sa = ca.vertcat(s, cs)
     out = ca.vertcat(y, T)
-    F = ca.Function("dstep", [s, d], [ca.jacobian(s_next, s), ca.jacobian(s_next, d),
-                                      ca.jacobian(out, s), ca.jacobian(out, d)])
+    F = ca.Function("dstep", [sa, d], [ca.jacobian(s_next, sa), ca.jacobian(s_next, d),
+                                       ca.jacobian(out, sa), ca.jacobian(out, d), ca.jacobian(res[0], sa)])
     s0 = simulate.carried_state(st.structure, op.x0, op.u0, a, rho, op.air_plant)
-    Phi, Gam, Cs, Ds = (np.array(v) for v in F(s0, np.zeros(signals.NU)))
+    Phi, Gam, Cs, Ds, Uxi = (np.array(v) for v in F(s0, np.zeros(signals.NU)))
     bs = tangent_basis(op.x0, op.p, op.cables, basis)
     ii = integral_outputs(op)
-    n, nu, nx = bs.n, signals.NU, signals.NX
+    if ctl is not None:  # a law of its own may feed back other integrals than mission.gains' K_I says
+        ixi = signals.CARRIED.slice("xi").start
+        ii = sorted(set(ii) | {k for k in range(signals.NY) if np.abs(Uxi[:, ixi + k]).max() > 0.0})
+    n, nu, nx, ns = bs.n, signals.NU, signals.NX, simulate.NS
     nr = signals.NR if st.structure.plant.dynamic else 0
     keep_xi = [nx + nu + k for k in ii]
-    m = n + nu + len(ii) + nr
-    T = np.zeros((simulate.NS, m))
+    m = n + nu + len(ii) + nr + nc
+    T = np.zeros((ns + nc, m))
     T[:nx, :n] = bs.T
     T[nx:nx + nu, n:n + nu] = np.eye(nu)
     T[keep_xi, n + nu + np.arange(len(ii))] = 1.0
-    L = np.zeros((m, simulate.NS))
+    L = np.zeros((m, ns + nc))
     L[:n, :nx] = bs.L
     L[n:n + nu, nx:nx + nu] = np.eye(nu)
     L[n + nu + np.arange(len(ii)), keep_xi] = 1.0
     if nr:
         ir = signals.CARRIED.slice("r")
-        T[ir, m - nr:] = np.eye(nr)
-        L[m - nr:, ir] = np.eye(nr)
+        T[ir, n + nu + len(ii):n + nu + len(ii) + nr] = np.eye(nr)
+        L[n + nu + len(ii):n + nu + len(ii) + nr, ir] = np.eye(nr)
+    if nc:
+        T[ns:, m - nc:] = np.eye(nc)
+        L[m - nc:, ns:] = np.eye(nc)
     names = (bs.names + tuple(f"{cn}_prev" for cn in signals.CONTROLS) + tuple(f"xi_{signals.OUTPUTS[k]}" for k in ii)
-             + (signals.ROTOR_STATES if nr else ()))
-    return StepLinearization(L @ Phi @ T, L @ Gam, Cs @ T, Ds, names, float(dt), bs, op.x0)
+             + (signals.ROTOR_STATES if nr else ()) + (tuple(ctl.layout()[1].names) if nc else ()))
+    return StepLinearization(L @ Phi @ T, L @ Gam, Cs @ T, Ds, names, float(dt), bs, op.x0,
+                             step=ca.Function("step", [sa, d], [s_next, out]), s0=np.asarray(s0, float))

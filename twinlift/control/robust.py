@@ -1,0 +1,119 @@
+"""kind robust: the paper's feedback linearization on the controller's nominal model, with
+integral action on the load's position and the headings and a disturbance observer on the
+outputs' accelerations (docs/controllers.md, "kind robust").
+
+The law (every symbol a 14-vector over the outputs of Eq. 50 unless said):
+
+    v      = yc'' + K_P (yc - y) + K_D (yc' - y') + K_I xi                 (Eq. 58, mission.gains)
+             + k_L (xi_xbar + xi_x4-xbar, xi_ybar + xi_y4-ybar)  on xbar'', ybar''
+             + K_P,psi (psi_c - psi) + K_I,psi xi_psi                  on psi1'', psi2''
+    u_out  = argmin | W (D u_out - (v - f* - g d^)) |                       (Eq. 57)
+    u      = clip(u_sas + u_out)
+
+- xi is the integral of yc - y that the step carries for every law, so xi_xbar + xi_x4-xbar
+  is the integral of the load's own position error (x4c - x4): its integral drives the load,
+  not the pair's midpoint, onto its target (in a steady wind the load hangs downwind of the
+  bar, and the pair's position and the load's offset cannot both be held).
+- d^ estimates the outputs' acceleration that the nominal model does not predict (wind and
+  turbulence it does not know, a load heavier than its model, the plant's rotor dynamics):
+  d = y'' - (f* + D (u - u_sas)). It is the classic nonlinear disturbance observer in its
+  velocity form, which needs no differentiation of the measurement:
+
+      d^ = z + L (y' - yc'),   z' = -L z - L (L (y' - yc') + f* + D (u - u_sas) - yc'')
+
+  (d^' = L (d - d^): a first-order filter of the true disturbance with bandwidth L rad/s;
+  written on the rate errors so that d^ = 0 at the trim with z = 0, in forward flight too),
+  advanced by explicit Euler over each step, with u the clipped control the law commands (so
+  a saturated control does not wind the observer up). z (14) is the law's own state.
+- The paper's headings are only damped (Table 3: K_P = K_I = 0 on psi1, psi2): turbulence
+  and a crosswind turn them away until the heading check stops the run. Here they are held.
+
+Sources: the disturbance observer: W.-H. Chen, D. J. Ballance, P. J. Gawthrop and J. O'Reilly,
+"A nonlinear disturbance observer for robotic manipulators", IEEE Trans. Industrial
+Electronics 47(4), 2000 (the velocity form above); W.-H. Chen, J. Yang, L. Guo and S. Li,
+"Disturbance-observer-based control and related methods - an overview", IEEE TIE 63(2), 2016
+(DOB on top of feedback linearization: the estimate enters the inversion). Integral action
+on the load, the position the operator cares about: Cicolani and Kanning, NASA TP-3280 (1992)
+control the load's position in multi-lift. The numbers: PARAMETERS (engineering choices,
+with the reason there).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import casadi as ca
+
+from .. import signals
+from ..errors import ConfigError
+from . import feedback, interface
+
+#: the law's numbers (mission.controller.parameters by these names), with units and why
+PARAMETERS = {
+    # the observer's bandwidth L (rad/s): above the outer loop's fastest pole (the heights'
+    # and headings' about 1.4 and 4.3 rad/s) would let it fight the loops; below the rotor's
+    # flapping lag (about 10 rad/s in the plant's lagged flapping, Eq. 41) so the plant's
+    # unmodelled rotor dynamics stay outside its band. Engineering choice, measured (docs).
+    "dob_bandwidth_rad_s": 2.0,
+    # how much of the estimate the inversion cancels (0: none, the paper's law with the
+    # integrals below; 1: all). Engineering choice: all.
+    "dob_gain": 1.0,
+    # the load's position integral k_L (1/s^3) on the pair's x and y: s^3 + K_D s^2 + K_P s + k_L
+    # with Table 3's K_P, K_D (x: 0.0625, 0.5; y: 0.25, 0.71) is stable for k_L < K_P K_D (0.031
+    # along x). Engineering choice, measured on paper_mission_hold.yaml in a steady 20-kt
+    # headwind: 0.01 left a slow load oscillation (7.8 ft from the target after the hold),
+    # 0.003 ends 0.2 ft from it (the paper's law 3.1 ft).
+    "load_ki": 0.003,
+    # the headings' stiffness and integral (1/s^2, 1/s^3), added to Table 3's (zero). Default
+    # zero, measured: with 0.25 (or 1 and 0.1) the 15-kt crosswind in moderate turbulence
+    # stopped on the heading check at 11-19 s in five of seven cases (the tail rotor at its
+    # limit, the heading loop then winding up the step's heading integral); the observer
+    # alone holds the headings (it cancels the yaw disturbance the tail rotor can reach).
+    "heading_kp": 0.0,
+    "heading_ki": 0.0,
+    # load-swing damping (feedback.outer_loop's swing option, docs/controller.md section 8):
+    # the load's velocity relative to the pair fed back to xbar'', ybar'' along and across
+    # the bar (1/s). Default off: measured (docs/controllers.md) it did not help here.
+    "swing_along_per_s": 0.0,
+    "swing_across_per_s": 0.0,
+}
+
+_I = signals.OUTPUTS.index
+
+
+def law(c: interface.Inputs) -> dict:
+    """The robust law of the module docstring, on the controller interface's signals."""
+    p = {n: c.parameter(n, v) for n, v in PARAMETERS.items()}
+    KP, KD, KI = ([c.gains[k][n] for n in signals.OUTPUTS] for k in ("K_P", "K_D", "K_I"))
+    KP, KD, KI = (ca.vertcat(*g) for g in (KP, KD, KI))
+    y, yd = c.y.vector, c.ydot.vector
+    v = feedback.outer_loop(y, yd, c.xi.vector, c.yc.vector, c.ycd.vector, c.ycdd.vector, KP, KD, KI,
+                            ca.vertcat(p["swing_along_per_s"], p["swing_across_per_s"]), c.x["psi3"])
+    extra = [0.0] * signals.NY
+    extra[_I("xbar")] = p["load_ki"] * (c.xi["xbar"] + c.xi["x4_minus_xbar"])
+    extra[_I("ybar")] = p["load_ki"] * (c.xi["ybar"] + c.xi["y4_minus_ybar"])
+    for n in ("psi1", "psi2"):
+        extra[_I(n)] = p["heading_kp"] * (c.yc[n] - c.y[n]) + p["heading_ki"] * c.xi[n]
+    v = v + ca.vertcat(*extra)
+    # the observer's state z and its estimate
+    z = ca.vertcat(*[c.state(f"dob_z_{n}") for n in signals.OUTPUTS])
+    L = p["dob_bandwidth_rad_s"]
+    rate_err = yd - c.ycd.vector
+    d_hat = z + L * rate_err
+    u_out = feedback.least_squares(c.D, v - c.fstar - p["dob_gain"] * d_hat, c.weights.vector)
+    u = ca.fmin(ca.fmax(c.u_sas.vector + u_out, c.u_min.vector), c.u_max.vector)
+    a_pred = c.fstar + ca.mtimes(c.D, u - c.u_sas.vector)      # the nominal model's y''
+    z_next = z + c.dt * (-L * z - L * (L * rate_err + a_pred - c.ycdd.vector))
+    for k, n in enumerate(signals.OUTPUTS):
+        c.update(f"dob_z_{n}", z_next[k])
+    return {"u": u, "v": v - p["dob_gain"] * d_hat}
+
+
+def controller(parameters: dict | None = None) -> interface.Controller:
+    """kind robust as a Controller; parameters: PARAMETERS by name (mission.controller.parameters)."""
+    parameters = dict(parameters or {})
+    for n, val in parameters.items():
+        if n in PARAMETERS and n != "dob_gain" and not val >= 0:
+            raise ConfigError(f"mission.controller.parameters.{n}: expected a number >= 0, got {val!r}")
+    return interface.Controller(law, kind="robust", name="robust", parameters=parameters,
+                                source=Path(__file__).read_bytes(), origin="twinlift.control.robust")
