@@ -44,10 +44,12 @@ benchmark: install
 docs-figures: install
 	$(PY) scripts/docs_figures.py --write
 	$(PY) scripts/modes_figure.py --write-docs
+	$(PY) scripts/robust_table.py --write
 
 check-docs: install
 	$(PY) scripts/docs_figures.py --check
 	$(PY) scripts/modes_figure.py --check-docs
+	$(PY) scripts/robust_table.py --check
 
 ## The derived equations as a PDF (needs pdflatex).
 equations:

@@ -37,6 +37,8 @@ from twinlift.io.results import finite  # noqa: E402
 from twinlift.examples import path as example  # noqa: E402
 
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+#: blocks another script makes and checks (make check-docs runs it): name -> script
+ELSEWHERE = {"robust": "scripts/robust_table.py"}
 BLOCK = re.compile(r"(<!-- figures:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /figures:(?P=name) -->)", re.S)
 
 
@@ -290,7 +292,8 @@ def render(text: str, made: dict) -> tuple[str, list]:
     def sub(m):
         name = m["name"]
         if name not in made:
-            unknown.append(name)
+            if name not in ELSEWHERE:
+                unknown.append(name)
             return m.group(0)
         return m.group(1) + made[name] + m.group(4)
     return BLOCK.sub(sub, text), unknown

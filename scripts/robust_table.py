@@ -71,14 +71,73 @@ def fly(name, kind):
     return out
 
 
+def _g(v, digits=1):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    return f"{v:,.0f}" if abs(v) >= 1000 else f"{v:.{digits}f}"
+
+
+def _ends(r):
+    return "complete" if r["complete"] else f"stopped at {r['stop']['time_s']:.1f} s ({r['stop']['kind']})"
+
+
+def block(results) -> str:
+    """The markdown table of the cases, paper beside robust."""
+    rows = ["| case (example mission + overrides) | must | paper: ends | final error | robust: ends | final error "
+            "| peak abs(T1 - T2) paper / robust | holds |", "|---|---|---|---|---|---|---|---|"]
+    for name, (label, f, _, must) in CASES.items():
+        p, q = results[name]["paper"], results[name]["robust"]
+        ok = q["complete"] and (must != "within 2 ft" or (q["final_error_ft"] or 1e9) < 2.0)
+        rows.append(f"| {label} (`{f}`) | {'fly to the end' if must == 'complete' else 'load within 2 ft at the end'} "
+                    f"| {_ends(p)} | {_g(p['final_error_ft'])} ft | {_ends(q)} | {_g(q['final_error_ft'])} ft "
+                    f"| {_g(p['T1_minus_T2_peak_lb'], 0)} / {_g(q['T1_minus_T2_peak_lb'], 0)} lb | {'yes' if ok else 'NO'} |")
+    return "\n".join(rows) + "\n"
+
+
+def flown():
+    out = {}
+    for n in CASES:
+        out[n] = {}
+        for k in KINDS:
+            print(f"flying {n} with kind {k} ...", file=sys.stderr, flush=True)
+            r = fly(n, k)
+            r.pop("seconds")
+            out[n][k] = r
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", nargs="*")
+    g = ap.add_mutually_exclusive_group(required=True)
+    g.add_argument("--write", action="store_true", help="rewrite the block of docs/controllers.md and the JSON")
+    g.add_argument("--check", action="store_true", help="exit 1 if the block differs from the code's figures")
+    g.add_argument("--only", nargs="+", help="fly these cases and print them")
     ap.add_argument("--kinds", nargs="*", default=list(KINDS))
     a = ap.parse_args(argv)
-    for n in a.only or CASES:
-        for k in a.kinds:
-            print(n, k, json.dumps(finite(fly(n, k))), flush=True)
+    if a.only:
+        for n in a.only:
+            for k in a.kinds:
+                print(n, k, json.dumps(finite(fly(n, k))), flush=True)
+        return 0
+    import re
+    res = flown()
+    text = DOC.read_text()
+    pat = re.compile(r"(<!-- figures:robust -->\n)(.*?)(<!-- /figures:robust -->)", re.S)
+    if not pat.search(text):
+        print(f"{DOC.relative_to(ROOT)}: no block <!-- figures:robust --> ... <!-- /figures:robust -->", file=sys.stderr)
+        return 1
+    new = pat.sub(lambda m: m.group(1) + block(res) + m.group(3), text)
+    if a.write:
+        DOC.write_text(new)
+        NUMBERS.parent.mkdir(parents=True, exist_ok=True)
+        NUMBERS.write_text(json.dumps(finite(res), indent=1, sort_keys=True, allow_nan=False) + "\n")
+        print(f"wrote {DOC.relative_to(ROOT)} and {NUMBERS.relative_to(ROOT)}")
+        return 0
+    if new != text:
+        print(f"{DOC.relative_to(ROOT)}: figures differ from the code's in block robust "
+              "(run python scripts/robust_table.py --write, or make docs-figures)", file=sys.stderr)
+        return 1
+    return 0
 
 
 if __name__ == "__main__":

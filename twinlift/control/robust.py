@@ -4,16 +4,20 @@ outputs' accelerations (docs/controllers.md, "kind robust").
 
 The law (every symbol a 14-vector over the outputs of Eq. 50 unless said):
 
-    v      = yc'' + K_P (yc - y) + K_D (yc' - y') + K_I xi                 (Eq. 58, mission.gains)
-             + k_L (xi_xbar + xi_x4-xbar, xi_ybar + xi_y4-ybar)  on xbar'', ybar''
-             + K_P,psi (psi_c - psi) + K_I,psi xi_psi                  on psi1'', psi2''
-    u_out  = argmin | W (D u_out - (v - f* - g d^)) |                       (Eq. 57)
+    v      = yc'' + K_P (yc - y) + K_D (yc' - y') + K_I xi          (Eq. 58, mission.gains; but
+                                                                   K_I of xbar, ybar: zero)
+             + k_L (I_x, I_y)                                      on xbar'', ybar''
+             + K_P,psi (psi_c - psi) + K_I,psi xi_psi              on psi1'', psi2'' (default 0)
+    u_out  = argmin | W (D u_out - (v - f* - g d^)) |                (Eq. 57)
     u      = clip(u_sas + u_out)
 
-- xi is the integral of yc - y that the step carries for every law, so xi_xbar + xi_x4-xbar
-  is the integral of the load's own position error (x4c - x4): its integral drives the load,
-  not the pair's midpoint, onto its target (in a steady wind the load hangs downwind of the
-  bar, and the pair's position and the load's offset cannot both be held).
+- I_x, I_y (ft s, the law's states ``load_integral_x``, ``_y``) integrate the load's own
+  position error, (xbar_c + (x4 - xbar)_c) - x4, and y likewise: the integral drives the
+  load, not the pair's midpoint, onto its target (in a steady wind the load hangs downwind
+  of the bar, and the pair's position and the load's offset cannot both be held). It
+  replaces Table 3's integral of the pair's position (two integrators on one channel would
+  fight). Conditional integration (anti-windup): only while the commanded speed of the pair
+  is below ``load_integral_below_fps``.
 - d^ estimates the outputs' acceleration that the nominal model does not predict (wind and
   turbulence it does not know, a load heavier than its model, the plant's rotor dynamics):
   d = y'' - (f* + D (u - u_sas)). It is the classic nonlinear disturbance observer in its
@@ -24,9 +28,12 @@ The law (every symbol a 14-vector over the outputs of Eq. 50 unless said):
   (d^' = L (d - d^): a first-order filter of the true disturbance with bandwidth L rad/s;
   written on the rate errors so that d^ = 0 at the trim with z = 0, in forward flight too),
   advanced by explicit Euler over each step, with u the clipped control the law commands (so
-  a saturated control does not wind the observer up). z (14) is the law's own state.
+  a saturated control does not wind the observer up). z (14) is the law's own state
+  (``dob_z_<output>``).
 - The paper's headings are only damped (Table 3: K_P = K_I = 0 on psi1, psi2): turbulence
-  and a crosswind turn them away until the heading check stops the run. Here they are held.
+  and a crosswind turn them away until the heading check stops the run. The observer
+  cancels the yaw disturbance the tail rotors can reach, so the headings are held without
+  a heading stiffness (measured: one made it worse, PARAMETERS).
 
 Sources: the disturbance observer: W.-H. Chen, D. J. Ballance, P. J. Gawthrop and J. O'Reilly,
 "A nonlinear disturbance observer for robotic manipulators", IEEE Trans. Industrial
@@ -64,6 +71,13 @@ PARAMETERS = {
     # headwind: 0.01 left a slow load oscillation (7.8 ft from the target after the hold),
     # 0.003 ends 0.2 ft from it (the paper's law 3.1 ft).
     "load_ki": 0.003,
+    # the load's integral integrates only while the commanded speed of the pair is below this
+    # (ft/s): conditional integration, the classic anti-windup (K. J. Astrom and T. Hagglund,
+    # Advanced PID Control, ISA 2006, section 3.5), so the tracking lag of a long move is not
+    # integrated. Engineering choice: 1 ft/s, well below the paper's move (up to 35 ft/s) and
+    # above a hover's zero. Measured: integrating always (the step's xi) ended the 15 %-heavier
+    # load 20.4 ft from its target at 112 s; with no load integral 2.8 ft.
+    "load_integral_below_fps": 1.0,
     # the headings' stiffness and integral (1/s^2, 1/s^3), added to Table 3's (zero). Default
     # zero, measured: with 0.25 (or 1 and 0.1) the 15-kt crosswind in moderate turbulence
     # stopped on the heading check at 11-19 s in five of seven cases (the tail rotor at its
@@ -85,13 +99,19 @@ def law(c: interface.Inputs) -> dict:
     """The robust law of the module docstring, on the controller interface's signals."""
     p = {n: c.parameter(n, v) for n, v in PARAMETERS.items()}
     KP, KD, KI = ([c.gains[k][n] for n in signals.OUTPUTS] for k in ("K_P", "K_D", "K_I"))
+    KI[_I("xbar")] = KI[_I("ybar")] = 0.0     # the pair's integrals: replaced by the load's (below)
     KP, KD, KI = (ca.vertcat(*g) for g in (KP, KD, KI))
     y, yd = c.y.vector, c.ydot.vector
     v = feedback.outer_loop(y, yd, c.xi.vector, c.yc.vector, c.ycd.vector, c.ycdd.vector, KP, KD, KI,
                             ca.vertcat(p["swing_along_per_s"], p["swing_across_per_s"]), c.x["psi3"])
     extra = [0.0] * signals.NY
-    extra[_I("xbar")] = p["load_ki"] * (c.xi["xbar"] + c.xi["x4_minus_xbar"])
-    extra[_I("ybar")] = p["load_ki"] * (c.xi["ybar"] + c.xi["y4_minus_ybar"])
+    speed = ca.sqrt(c.ycd["xbar"] ** 2 + c.ycd["ybar"] ** 2)
+    gate = ca.if_else(speed < p["load_integral_below_fps"], 1.0, 0.0)
+    for axis, pair, off in (("x", "xbar", "x4_minus_xbar"), ("y", "ybar", "y4_minus_ybar")):
+        e_load = c.yc[pair] + c.yc[off] - c.y[pair] - c.y[off]        # the load's own error (ft)
+        li = c.state(f"load_integral_{axis}")                          # ft s
+        c.update(f"load_integral_{axis}", li + c.dt * gate * e_load)
+        extra[_I(pair)] = p["load_ki"] * li
     for n in ("psi1", "psi2"):
         extra[_I(n)] = p["heading_kp"] * (c.yc[n] - c.y[n]) + p["heading_ki"] * c.xi[n]
     v = v + ca.vertcat(*extra)
