@@ -57,10 +57,11 @@ from . import feedback, interface
 
 #: the law's numbers (mission.controller.parameters by these names), with units and why
 PARAMETERS = {
-    # the observer's bandwidth L (rad/s): above the outer loop's fastest pole (the heights'
-    # and headings' about 1.4 and 4.3 rad/s) would let it fight the loops; below the rotor's
-    # flapping lag (about 10 rad/s in the plant's lagged flapping, Eq. 41) so the plant's
-    # unmodelled rotor dynamics stay outside its band. Engineering choice, measured (docs).
+    # the observer's bandwidth L (rad/s): faster than the position loops it serves (Table 3:
+    # 0.25 - 1 rad/s), so a steady or slow disturbance is cancelled before the loops feel it,
+    # and far below the step's rate (80 Hz) and the rotor's dynamics, which it would otherwise
+    # try to cancel with a delayed estimate. Engineering choice; measured (docs/controllers.md):
+    # 1 and 4 rad/s fly the must-show cases tried too.
     "dob_bandwidth_rad_s": 2.0,
     # how much of the estimate the inversion cancels (0: none, the paper's law with the
     # integrals below; 1: all). Engineering choice: all.
@@ -68,8 +69,9 @@ PARAMETERS = {
     # the load's position integral k_L (1/s^3) on the pair's x and y: s^3 + K_D s^2 + K_P s + k_L
     # with Table 3's K_P, K_D (x: 0.0625, 0.5; y: 0.25, 0.71) is stable for k_L < K_P K_D (0.031
     # along x). Engineering choice, measured on paper_mission_hold.yaml in a steady 20-kt
-    # headwind: 0.01 left a slow load oscillation (7.8 ft from the target after the hold),
-    # 0.003 ends 0.2 ft from it (the paper's law 3.1 ft).
+    # headwind (with the integral on the step's xi, before the anti-windup below): 0.01 left a
+    # slow load oscillation (7.8 ft from the target after the hold), 0.003 ended 0.2 ft from
+    # it (the paper's law 3.1 ft); with the anti-windup 0.5 ft.
     "load_ki": 0.003,
     # the load's integral integrates only while the commanded speed of the pair is below this
     # (ft/s): conditional integration, the classic anti-windup (K. J. Astrom and T. Hagglund,
@@ -79,9 +81,9 @@ PARAMETERS = {
     # load 20.4 ft from its target at 112 s; with no load integral 2.8 ft.
     "load_integral_below_fps": 1.0,
     # the headings' stiffness and integral (1/s^2, 1/s^3), added to Table 3's (zero). Default
-    # zero, measured: with 0.25 (or 1 and 0.1) the 15-kt crosswind in moderate turbulence
-    # stopped on the heading check at 11-19 s in five of seven cases (the tail rotor at its
-    # limit, the heading loop then winding up the step's heading integral); the observer
+    # zero, measured (on the development version: k_L 0.01 on the step's xi): with 0.25 (or 1
+    # and 0.1) five of the eight cases of scripts/robust_table.py stopped on the heading
+    # check at 11-19 s (on the current law too: 18.6 s, docs/controllers.md); the observer
     # alone holds the headings (it cancels the yaw disturbance the tail rotor can reach).
     "heading_kp": 0.0,
     "heading_ki": 0.0,
@@ -133,7 +135,7 @@ def controller(parameters: dict | None = None) -> interface.Controller:
     """kind robust as a Controller; parameters: PARAMETERS by name (mission.controller.parameters)."""
     parameters = dict(parameters or {})
     for n, val in parameters.items():
-        if n in PARAMETERS and n != "dob_gain" and not val >= 0:
+        if n in PARAMETERS and not val >= 0:
             raise ConfigError(f"mission.controller.parameters.{n}: expected a number >= 0, got {val!r}")
     return interface.Controller(law, kind="robust", name="robust", parameters=parameters,
                                 source=Path(__file__).read_bytes(), origin="twinlift.control.robust")
