@@ -273,13 +273,24 @@ def weather_figure(runs, path: Path) -> None:
     print(f"wrote {path.relative_to(ROOT)}")
 
 
+def series_groups_block() -> tuple[str, dict]:
+    """docs/mission.md: the groups output.columns takes (twinlift.signals.SERIES_GROUPS)."""
+    lines = ["| group | columns |", "|---|---|"]
+    for g, cols in signals.SERIES_GROUPS.items():
+        shown = " ".join(f"`{c}`" for c in cols) if len(cols) <= 16 else \
+            " ".join(f"`{c}`" for c in cols[:6]) + f" ... `{cols[-1]}` ({len(cols)})"
+        extra = {"drive": " (only with system.engines)", "measured": " (only with mission.sensors)"}.get(g, "")
+        lines.append(f"| `{g}` | {shown}{extra} |")
+    return "\n".join(lines) + "\n", {}
+
+
 def blocks(figures: bool = False) -> tuple[dict, dict]:
     runs = _runs()
     out, nums = {}, {}
     for name, fn in (("scorecard", lambda: scorecard_block(runs)), ("trim", trim_block),
                      ("wind_trim", wind_trim_block),
                      ("beyond", lambda: beyond_block(runs)), ("stops", lambda: stops_block(runs)),
-                     ("weather", lambda: weather_block(runs))):
+                     ("weather", lambda: weather_block(runs)), ("series_groups", series_groups_block)):
         out[name], nums[name] = fn()
     if figures:
         weather_figure(runs, WEATHER_FIGURE)

@@ -575,3 +575,16 @@ def test_bad_arguments():
     _raises("ref", at.air_velocity, ok_t, ok_pts, np.zeros((5, 2)), spec)
     _raises("ref", at.air_velocity, ok_t, ok_pts, np.full((5, 3), np.inf), spec)
     _raises("spec", at.air_velocity, ok_t, ok_pts, ok_ref, {"wind_speed_fps": 3})
+
+
+def test_cumulative_trapezoid_gives_scipys_floats():
+    """atmosphere.cumulative_trapezoid (numpy, so that a mission without turbulence imports
+    no scipy.integrate) is scipy.integrate.cumulative_trapezoid(y, x, initial=0) bit for bit."""
+    import numpy as np
+    from scipy.integrate import cumulative_trapezoid as ref
+
+    from twinlift.air.atmosphere import cumulative_trapezoid
+    rng = np.random.default_rng(11)
+    t = np.cumsum(rng.uniform(0.005, 0.02, 5000))
+    y = 40.0 * rng.normal(size=5000) + 10.0
+    assert np.array_equal(cumulative_trapezoid(y, t), ref(y, t, initial=0.0))

@@ -216,3 +216,32 @@ STEP_OUT = Layout([("u", NU), ("u_in", NU), ("u_out", NU), ("sas_delta_in", NU),
                    ("load_aero_force", 3), ("length_error", 4), ("saturated", NU), ("D", NY * NU),
                    ("power", ("P_mr_1", "P_tr_1", "P_mr_2", "P_tr_2")),
                    ("drift", ("drift_1", "drift_2", "drift_3", "drift_4")), ("drive", DRIVE_OUT)])
+
+# ---------------------------------------------------------------- the series' columns
+#: the series' columns (timeseries.csv, .parquet; twinlift.io.results.columns) by group, in
+#: the series' order: the words `output.columns` of a mission file may use beside single
+#: column names. "drive" is there only with engines (structure.Plant.drive), "measured"
+#: only with sensors (structure.Structure.sensors); "t" is always written.
+SERIES_GROUPS = {
+    "time": ("t",),
+    "state": STATE,
+    "tensions": ("T1", "T2", "T3", "T4"),
+    "controls": CONTROLS,
+    "commands": ("xbar_c", "ybar_c", "z4_c"),
+    "outputs": tuple(f"y_{n}" for n in OUTPUTS),
+    "output_commands": tuple(f"yc_{n}" for n in OUTPUTS),
+    "flapping": FLAPPING,
+    "sas": tuple(f"sas_{c}" for c in CONTROLS),
+    "outer": tuple(f"out_{c}" for c in CONTROLS),
+    "load_aero": ("Fx4_aero", "Fy4_aero", "Fz4_aero", "ax4_aero", "ay4_aero", "az4_aero"),
+    "health": ("sigma_min_D", "rank_D", "len_err_1", "len_err_2", "len_err_3", "len_err_4", "len_drift"),
+    "saturation": tuple(f"sat_{c}" for c in CONTROLS),
+    "air": tuple(f"wind_{c}_{n}" for n in (1, 2, 3, 4) for c in "uvw"),
+    "power": ("P_mr_1", "P_tr_1", "P_mr_2", "P_tr_2"),
+    "drive": DRIVE_OUT,
+    "measured": tuple(f"measured_{n}" for n in STATE),
+}
+#: the groups a series has only with engines (drive) or sensors (measured)
+SERIES_OPTIONAL = ("drive", "measured")
+#: every column a series can have
+SERIES_COLUMNS = tuple(c for cols in SERIES_GROUPS.values() for c in cols)

@@ -32,9 +32,6 @@ from types import MappingProxyType
 from typing import NamedTuple
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
-from scipy.linalg import cholesky, expm
-from scipy.signal import lfilter
 
 __all__ = [
     "KT_TO_FPS",
@@ -95,6 +92,16 @@ _KINDS = ("longitudinal", "transverse")
 
 
 # --------------------------------------------------------------------------- validation helpers
+
+
+def cumulative_trapezoid(y, x) -> np.ndarray:
+    """The running trapezoid integral of y over x from 0 (1-D), the same operations in the
+    same order as ``scipy.integrate.cumulative_trapezoid(y, x, initial=0)`` (so the same
+    floats; tests/test_atmosphere.py compares them), without importing scipy.integrate
+    (about 0.5 s) into every mission: scipy is imported only where turbulence needs it."""
+    y = np.asarray(y, float)
+    d = np.diff(np.asarray(x, float))
+    return np.concatenate(([0.0], np.cumsum(d * (y[1:] + y[:-1]) / 2.0)))
 
 
 def _scalar(name, value, *, lo=None, lo_strict=False, hi=None, hi_strict=False, allow_none=False):
@@ -297,6 +304,7 @@ class DiscreteFilter:
 
 def _van_loan(A, B, h):
     """(Phi, Qd) of dx = A x dt + B dW over a step h (Van Loan 1978)."""
+    from scipy.linalg import expm
     n = A.shape[0]
     M = np.zeros((2 * n, 2 * n))
     M[:n, :n] = -A
@@ -310,6 +318,7 @@ def _van_loan(A, B, h):
 
 def discrete_filter(kind, L, ds=DEFAULT_DS_FT):
     """``DiscreteFilter`` of ``continuous_filter(kind, L)`` for grid spacing ``ds`` (ft), exact."""
+    from scipy.linalg import cholesky
     A, B, C = continuous_filter(kind, L)
     h = _scalar("ds", ds, lo=0.0, lo_strict=True)
     Phi, Qd = _van_loan(A, B, h)
@@ -324,6 +333,7 @@ def _propagate(Phi: np.ndarray, G: np.ndarray, x0: np.ndarray, eta: np.ndarray) 
     an orthonormal basis Z where T = Z^T Phi Z is upper triangular (real Schur form; the
     filters' eigenvalues are real), one first-order ``lfilter`` pass per state, last first."""
     from scipy.linalg import schur
+    from scipy.signal import lfilter
     nx = Phi.shape[0]
     T, Z = schur(Phi, output="real")
     wy = eta @ (Z.T @ G).T
@@ -357,6 +367,7 @@ def _simulate_both_ways(filt: DiscreteFilter, k_lo: int, k_hi: int, fwd: np.rand
     process, x[k-1] = Phi^T x[k] + G_b xi, G_b G_b^T = I - Phi^T Phi (the stationary
     covariance is the identity). A record's values at a given s thus do not depend on the
     span asked for."""
+    from scipy.linalg import cholesky
     nx = filt.Phi.shape[0]
     x0 = fwd.standard_normal(nx)
     ahead = _propagate(filt.Phi, filt.G, x0, fwd.standard_normal((k_hi, nx)))
@@ -728,7 +739,7 @@ class AirMass:
         vmin = spec.min_convection_fps
         V_rel = np.gradient(ref, t, axis=0) - self.mean(ref)
         self.convection_fps = np.maximum(np.linalg.norm(V_rel, axis=1), vmin)
-        self.s_ref_ft = cumulative_trapezoid(self.convection_fps, t, initial=0.0)
+        self.s_ref_ft = cumulative_trapezoid(self.convection_fps, t)
         h_speed = np.hypot(V_rel[:, 0], V_rel[:, 1])
         fallback = np.array([math.cos(spec.wind_from_rad), math.sin(spec.wind_from_rad), 0.0])
         moving = h_speed >= vmin

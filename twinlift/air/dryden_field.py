@@ -57,9 +57,6 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
-from scipy.linalg import solve_continuous_lyapunov, cholesky, solve_triangular
-from scipy.signal import lfilter
 
 from . import atmosphere as atm
 from .atmosphere import _array, _scalar
@@ -192,6 +189,7 @@ def line_filter(L, ds=atm.DEFAULT_DS_FT) -> LineFilter:
     A = (N - np.eye(3)) / length
     B = np.array([[1.0 / length], [0.0], [0.0]])
     C0 = 4.0 * math.sqrt(length / 3.0) * np.array([1.0, -2.0, 1.0])
+    from scipy.linalg import cholesky, solve_continuous_lyapunov, solve_triangular  # only with turbulence
     P = solve_continuous_lyapunov(A, -B @ B.T)
     T = cholesky(0.5 * (P + P.T), lower=True)
     r = h / length
@@ -211,6 +209,7 @@ def _propagate(Phi: np.ndarray, G: np.ndarray, x0: np.ndarray, eta: np.ndarray, 
     (state, run, step), for n independent runs and a triangular Phi: one first-order
     ``lfilter`` pass per state over all runs, in the order the triangle allows (no Python
     loop over samples; each state's array contiguous)."""
+    from scipy.signal import lfilter  # only with turbulence (about 1 s of imports)
     n, m = eta.shape[1:]
     y = np.empty((3, n, m + 1))
     drive = np.empty((n, m + 1))
@@ -626,6 +625,7 @@ class FormationTurbulence:
             h_speed = np.hypot(rel[:, 0], rel[:, 1])
             slow = h_speed < vmin
             drift_v = np.where(slow[:, None], np.c_[V[:, :2] - vmin * fallback[:2], np.zeros(t.size)], W)
+            from scipy.integrate import cumulative_trapezoid
             drift = cumulative_trapezoid(drift_v, t, axis=0, initial=0.0)
             speed = np.linalg.norm(V - drift_v, axis=1)
             slowest = float(speed.min())

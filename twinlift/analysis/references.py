@@ -7,14 +7,13 @@ table2(): the paper's Table 2, {h_ft: {column: deg}}; table4(): TM-85890 Table 4
 from __future__ import annotations
 
 import functools
-from importlib import resources
 
-import yaml
+from ..io import tables
 
 
 @functools.lru_cache(maxsize=None)
 def _data() -> dict:
-    return yaml.safe_load(resources.files("twinlift").joinpath("data/references.yaml").read_text())
+    return tables.document("twinlift:data/references.yaml")  # parsed once, with libyaml
 
 
 def _table(name: str) -> dict:

@@ -254,12 +254,15 @@ def row_from_summary(summary: dict) -> dict:
     return row
 
 
-def _series_bytes(flight, sample: int, source: str, values: dict) -> bytes:
+def _series_bytes(flight, sample: int, source: str, values: dict, output=None, dt: float = 0.0) -> bytes:
+    """The sample's series as Parquet bytes; output: the sample's output section (its
+    columns, rate_hz and precision choose what is written, as in twinlift-sim)."""
     from ..io import results
     with tempfile.TemporaryDirectory(prefix="twinlift-sample-") as d:
         p = Path(d) / "series.parquet"
         meta = {"sample": sample, "complete": bool(flight.complete), "mission_file": source, "overrides": values}
-        results.write_parquet(p, flight.data, metadata={"twinlift": meta}, names=flight.columns)
+        select = None if output is None else results.Selection.of(output, flight.columns, dt)
+        results.write_parquet(p, flight.data, metadata={"twinlift": meta}, names=flight.columns, select=select)
         return p.read_bytes()
 
 
@@ -331,7 +334,7 @@ def run_sample(job: dict) -> dict:
                         warnings.append(cause)
                 row["complete"] = bool(flight.complete and not row["failure_kind"])
                 if job.get("save_series"):
-                    series = _series_bytes(flight, sample, job["source"], job["values"])
+                    series = _series_bytes(flight, sample, job["source"], job["values"], m.config.output, setup.dt)
     except TrimError as exc:
         row.update(failure_kind=TRIM, failure_cause=one_line(exc))
     except ConfigError as exc:

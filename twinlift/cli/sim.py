@@ -82,9 +82,9 @@ def _run(args) -> int:
                 sinks, written = [], []
                 loading.join()  # before the CSV writer's fork
                 if "csv" in o.formats:
-                    writer = results.CsvWriter(out.path("timeseries.csv"),
-                                               names=results.columns(mission.structure.plant.drive,
-                                                                                     mission.structure.sensors))
+                    names = results.columns(mission.structure.plant.drive, mission.structure.sensors)
+                    writer = results.CsvWriter(out.path("timeseries.csv"), names=names,
+                                               select=results.Selection.of(o, names, setup.dt))
                     sinks.append(writer)
                 try:
                     run = mission.run(progress=None if args.quiet else ProgressBar(), stop=sig.stop, sinks=sinks,

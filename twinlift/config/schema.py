@@ -721,6 +721,27 @@ class Output(_Strict):
     dpi: Int = Field(110, ge=30, le=600)
     formats: list[Literal["csv", "parquet"]] = Field(default_factory=lambda: ["csv", "parquet"],
                                                      min_length=1, max_length=2)
+    #: the series' columns written (timeseries.csv, .parquet): group names of
+    #: signals.SERIES_GROUPS (state, controls, tensions, air, power, ...) or column names,
+    #: written in the series' order with t first; None: all of them
+    columns: Optional[list[Annotated[str, Strict()]]] = Field(None, min_length=1, max_length=1000)
+    #: rows written (Hz): every (1 / (rate_hz time_step_s))-th step from t = 0 and the last
+    #: row; it must divide the step rate; None: every step. The run (monitor, scorecard) sees every step.
+    rate_hz: Optional[Number] = Field(None, gt=0)
+    #: the files' floats: float64 (full precision) or float32 (half the size, 9 digits in the CSV)
+    precision: Literal["float64", "float32"] = "float64"
+
+    @field_validator("columns")
+    @classmethod
+    def _columns(cls, v):
+        if v is None:
+            return v
+        valid = tuple(signals.SERIES_GROUPS) + signals.SERIES_COLUMNS
+        for k, name in enumerate(v):
+            if name not in valid:
+                raise At((k,), f"expected a group ({', '.join(signals.SERIES_GROUPS)}) or a column name of "
+                               f"the series{suggest(name, valid)}, got {show(name)}")
+        return v
 
     @field_validator("folder")
     @classmethod
@@ -757,12 +778,32 @@ class MissionFile(_Strict):
                     raise At(("system", "aero", "uh60", k),
                              f"expected 1 or no entry with system.rotor_model: dynamic (its Pitt-Peters inflow has the "
                              f"skew and the moment forcing, and its trim their steady state; docs/uh60.md 11.7), got 0")
+        self._output()
         for k, g in enumerate(self.atmosphere.gusts):
             if g.start_s > self.mission.end_time_s:
                 raise At(("atmosphere", "gusts", k, "start_s"),
                          f"expected a start within the mission (<= mission.end_time_s = "
                          f"{self.mission.end_time_s:g} s), got {g.start_s:g}")
         return self
+
+
+    def _output(self):
+        """output.rate_hz divides the step rate; output.columns names only what this
+        mission's series has (drive: with engines; measured: with sensors)."""
+        from .. import timebase
+        o, dt = self.output, self.mission.time_step_s
+        if o.rate_hz is not None:
+            try:
+                timebase.every_of(o.rate_hz, dt, f"with mission.time_step_s = {dt:g} s")
+            except ValueError as e:
+                raise At(("output", "rate_hz"), str(e)) from None
+        have = {"drive": self.system.engines.model != "none", "measured": self.mission.sensors is not None}
+        why = {"drive": "with system.engines (model other than none)", "measured": "with mission.sensors"}
+        for k, name in enumerate(o.columns or ()):
+            for g in signals.SERIES_OPTIONAL:
+                if (name == g or name in signals.SERIES_GROUPS[g]) and not have[g]:
+                    raise At(("output", "columns", k), f"expected a column this mission's series has: "
+                                                       f"{show(name)} is written only {why[g]}")
 
 
 TOP_KEYS = tuple(MissionFile.model_fields)

@@ -63,7 +63,8 @@ def check_arguments(path, sinks, what: str = "fly") -> tuple:
 def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> Flight:
     """Fly a prepared mission (a twinlift.flight.mission.Setup, from Mission.prepare).
     sinks: objects with write(rows) (e.g. results.CsvWriter), fed each chunk's rows;
-    progress(t, t_end); stop_flag(): a reason string to stop (interrupt) or None.
+    progress(t, t_end) (its begin(t0), if it has one, is called when the flight starts);
+    stop_flag(): a reason string to stop (interrupt) or None.
 
     The series has a row per step (the state at the step's start, the control applied over
     it) and, when the run is complete or interrupted, a last row with the state it ended in
@@ -81,6 +82,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     gen = setup.command_generator()
     monitor = Monitor(setup)
     t0 = time.perf_counter()
+    if callable(getattr(progress, "begin", None)):
+        progress.begin(t0)  # the bar's seconds are this flight's (Flight.wall_seconds)
     failure, interrupted = None, None
     done = 0
     m4 = setup.parameter("m4")

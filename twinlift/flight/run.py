@@ -116,6 +116,11 @@ class Run:
         series = {c: self.flight.data[:, k] for k, c in enumerate(cols)}
         return plots.paper_figures(series, title=Path(self.mission.source).stem, stopped=self.stopped_text())
 
+    def selection(self) -> "results.Selection":
+        """What of the series the files hold: the mission's output.columns, .rate_hz and
+        .precision (twinlift.io.results.Selection); the run keeps every step."""
+        return results.Selection.of(self.mission.config.output, self.flight.columns, self.setup.dt)
+
     def write_files(self, out, formats=("csv", "parquet"), figures: bool = True, figure_format: str = "png",
                     dpi: int = 110, written=(), view: bool = False) -> list[str]:
         """Write the run's files into the staging folder of `out` (twinlift.io.outdir.OutputFolder);
@@ -124,8 +129,10 @@ class Run:
         are left out (and named in the summary)."""
         from ..errors import OutputError
         names = list(written)
+        select = self.selection()
         if "csv" in formats and "timeseries.csv" not in names:
-            w = results.CsvWriter(out.path("timeseries.csv"), background=False, names=self.flight.columns)
+            w = results.CsvWriter(out.path("timeseries.csv"), background=False, names=self.flight.columns,
+                                  select=select)
             w.write(self.flight.data)
             w.close()
             names.append("timeseries.csv")
@@ -133,7 +140,7 @@ class Run:
             results.write_parquet(out.path("timeseries.parquet"), self.flight.data,
                                   metadata={"twinlift": {"complete": self.complete,
                                                          "mission_file": self.mission.source}},
-                                  names=self.flight.columns)
+                                  names=self.flight.columns, select=select)
             names.append("timeseries.parquet")
         results.write_json(out.path("trim.json"), self.trim.as_dict())
         names.append("trim.json")

@@ -41,11 +41,18 @@ class StderrLine:
 
 
 class ProgressBar(StderrLine):
-    """progress(t, t_end): a bar on a terminal, a line every 10 % otherwise."""
+    """progress(t, t_end): a bar on a terminal, a line every 10 % otherwise. The seconds it
+    shows run from begin(), which twinlift.flight.fly.fly calls when the flight starts (the
+    clock of Flight.wall_seconds, the flight time the benchmark reports), not from the bar's
+    creation."""
 
     def __init__(self, stream=None, label: str = "flying"):
         super().__init__(stream, label)
         self.last = -1
+
+    def begin(self, start: float | None = None) -> None:
+        """Count the seconds shown from start (time.perf_counter(); default: now)."""
+        self.start = time.perf_counter() if start is None else start
 
     def __call__(self, t: float, t_end: float, extra: str = "") -> None:
         if self.dead:

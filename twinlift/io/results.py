@@ -36,39 +36,31 @@ from ..errors import OutputError
 RAD2DEG = 180.0 / math.pi  # rad -> deg, at the edge
 HP = 550.0                 # ft lb/s per hp
 
-STATE_COLS = list(signals.STATE)
-CONTROL_COLS = list(signals.CONTROLS)
+G = signals.SERIES_GROUPS
+STATE_COLS = list(G["state"])
+CONTROL_COLS = list(G["controls"])
 OUTPUT_NAMES = signals.OUTPUTS
-FLAP_COLS = list(signals.FLAPPING)
-WIND_COLS = [f"wind_{c}_{n}" for n in (1, 2, 3, 4) for c in "uvw"]
-POWER_COLS = ["P_mr_1", "P_tr_1", "P_mr_2", "P_tr_2"]
+FLAP_COLS = list(G["flapping"])
+WIND_COLS = list(G["air"])
+POWER_COLS = list(G["power"])
 #: the drive train's columns (system.engines other than none; signals.DRIVE_OUT): the
 #: main-rotor speeds (rad/s) and the power available (hp)
-DRIVE_COLS = list(signals.DRIVE_OUT)
+DRIVE_COLS = list(G["drive"])
 #: the measured state (mission.sensors: what the law saw, twinlift.control.sensors), after
 #: the others, only when the mission has sensors: ``measured_`` + each STATE name
-MEASURED_COLS = [f"measured_{n}" for n in STATE_COLS]
+MEASURED_COLS = list(G["measured"])
 #: the air point that stands for each body in the wind columns
 WIND_POINTS = ("fus_1", "fus_2", "bar", "load")
 
 
 @functools.lru_cache(maxsize=4)
 def columns(drive: bool = False, measured: bool = False) -> tuple:
-    """The series' column names, in order (timeseries.csv's header); drive: the plant has
-    the rotor speed as a state (structure.Plant.drive), whose DRIVE_COLS come next;
-    measured: the mission has sensors (structure.Structure.sensors), MEASURED_COLS last."""
-    cols = ["t"] + STATE_COLS + ["T1", "T2", "T3", "T4"] + CONTROL_COLS + ["xbar_c", "ybar_c", "z4_c"]
-    cols += [f"y_{n}" for n in OUTPUT_NAMES] + [f"yc_{n}" for n in OUTPUT_NAMES]
-    cols += FLAP_COLS + [f"sas_{c}" for c in CONTROL_COLS] + [f"out_{c}" for c in CONTROL_COLS]
-    cols += ["Fx4_aero", "Fy4_aero", "Fz4_aero", "ax4_aero", "ay4_aero", "az4_aero"]
-    cols += ["sigma_min_D", "rank_D", "len_err_1", "len_err_2", "len_err_3", "len_err_4", "len_drift"]
-    cols += [f"sat_{c}" for c in CONTROL_COLS]
-    cols += WIND_COLS + POWER_COLS
-    if drive:
-        cols += DRIVE_COLS
-    if measured:
-        cols += MEASURED_COLS
-    return tuple(cols)
+    """The series' column names, in order (timeseries.csv's header): the groups of
+    signals.SERIES_GROUPS in order; drive: the plant has the rotor speed as a state
+    (structure.Plant.drive), whose DRIVE_COLS come next; measured: the mission has sensors
+    (structure.Structure.sensors), MEASURED_COLS last."""
+    have = {"drive": drive, "measured": measured}
+    return tuple(c for g, cols in G.items() if have.get(g, True) for c in cols)
 
 
 def _is_angle(name: str) -> bool:
@@ -124,6 +116,101 @@ def units_of(names) -> dict:
     return column_units(DRIVE_COLS[0] in names, MEASURED_COLS[0] in names)
 
 
+def expand_columns(items, drive: bool = False, measured: bool = False, where: str = "output.columns") -> tuple:
+    """The series' column names that `output.columns` items (group names of
+    signals.SERIES_GROUPS or column names) select, in the series' order, ``t`` first;
+    ValueError (one line, naming where) for a group or column this series does not have."""
+    have = columns(drive, measured)
+    want = {"t"}
+    for item in items:
+        cols = signals.SERIES_GROUPS.get(item, (item,) if item in signals.SERIES_COLUMNS else None)
+        if cols is None:
+            raise ValueError(f"{where}: unknown column or group {item!r}")
+        missing = [c for c in cols if c not in have]
+        if missing:
+            why = ("the series has it only with system.engines" if item in signals.SERIES_GROUPS["drive"]
+                   or item == "drive" else "the series has it only with mission.sensors")
+            raise ValueError(f"{where}: {item!r}: {why}")
+        want.update(cols)
+    return tuple(c for c in have if c in want)
+
+
+class Selection:
+    """What of a run's series is written (`output.columns`, `.rate_hz`, `.precision`): the
+    columns, every `stride`-th row from row 0 plus the last row, float64 or float32. The
+    run itself (the monitor, the scorecard, Run.series) keeps every step; only the files
+    are thinned.
+
+    rows(block) selects from consecutive blocks of a stream (a row's index is its place
+    in the stream), holding back a block's last row when it is off the grid: finish()
+    gives it if no row followed, so the series' last row is always written. apply(data)
+    does the same to a whole series."""
+
+    def __init__(self, all_names, names=None, stride: int = 1, precision: str = "float64"):
+        self.all_names = tuple(all_names)
+        self.names = self.all_names if names is None else tuple(names)
+        self.index = None if self.names == self.all_names else \
+            np.array([self.all_names.index(n) for n in self.names], dtype=np.intp)
+        self.stride = int(stride)
+        self.dtype = np.dtype(np.float32 if precision == "float32" else np.float64)
+        self.precision = self.dtype.name
+        self._seen = 0
+        self._held = None
+
+    @classmethod
+    def of(cls, output, all_names, dt: float) -> "Selection":
+        """The selection of a mission's output section (config.schema.Output) for a series
+        with these columns at time step dt (s)."""
+        names = set(all_names)
+        names = None if output.columns is None else expand_columns(
+            output.columns, DRIVE_COLS[0] in names, MEASURED_COLS[0] in names)
+        stride = 1 if output.rate_hz is None else int(round(1.0 / (output.rate_hz * dt)))
+        return cls(all_names, names, stride, output.precision)
+
+    @property
+    def trivial(self) -> bool:
+        """Every column, every row, float64: the files as the run holds them."""
+        return self.index is None and self.stride == 1 and self.dtype == np.float64
+
+    def _cast(self, block):
+        if self.index is not None:
+            block = block[:, self.index]
+        return block.astype(self.dtype, copy=False)
+
+    def rows(self, block: np.ndarray) -> np.ndarray:
+        """The rows and columns of the next block of the stream that are written now."""
+        n = block.shape[0]
+        if self.stride == 1:
+            self._seen += n
+            return self._cast(block)
+        k = np.arange(self._seen, self._seen + n)
+        self._seen += n
+        keep = k % self.stride == 0
+        self._held = None if n == 0 or keep[-1] else block[-1:].copy()
+        return self._cast(block[keep])
+
+    def finish(self) -> np.ndarray:
+        """The last row of the stream if it was held back (off the grid), else no row."""
+        held, self._held = self._held, None
+        if held is None:
+            return self._cast(np.empty((0, len(self.all_names))))
+        return self._cast(held)
+
+    def apply(self, data: np.ndarray) -> np.ndarray:
+        """The written part of a whole series (its last row always in)."""
+        if self.trivial:
+            return data
+        if self.stride > 1 and data.shape[0]:
+            keep = np.zeros(data.shape[0], bool)
+            keep[::self.stride] = True
+            keep[-1] = True
+            data = data[keep]
+        return self._cast(data)
+
+    def describe(self) -> dict:
+        return {"columns": len(self.names), "stride": self.stride, "precision": self.precision}
+
+
 @functools.lru_cache(maxsize=1)
 def _angle_rows() -> np.ndarray:
     return np.array([_is_angle(n) or _is_rate(n) for n in STATE_COLS])
@@ -163,7 +250,11 @@ def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False, measured=None) -> 
 # ---------------------------------------------------------------- writing files
 
 def _format_block(block: np.ndarray) -> str:
-    # repr() of a float is its shortest round-trip form: full precision, compact
+    # repr() of a float is its shortest round-trip form: full precision, compact; a
+    # float32 series (output.precision) with 9 significant digits, which read back to the
+    # same float32 (IEEE 754: 9 digits round-trip binary32)
+    if block.dtype == np.float32:
+        return "\n".join(",".join(map("{:.9g}".format, r)) for r in block.tolist()) + "\n"
     return "\n".join(",".join(map(repr, r)) for r in block.tolist()) + "\n"
 
 
@@ -238,13 +329,18 @@ class CsvWriter:
     through a pipe: it works while the flight computes the next chunk (the pipe holds about
     one block, so memory stays bounded), and close() waits for it. The file is the same,
     byte for byte. background=False (or TWINLIFT_CSV_PROCESS=0) writes in this process; so
-    does a writer whose child cannot be started. Errors become OutputError.
+    does a writer whose child cannot be started. Errors become OutputError. select: a
+    Selection of the rows (the stream's) and columns written (names: the stream's
+    columns then); None: all of them.
     """
 
-    def __init__(self, path: Path, background: bool | None = None, names=None):
+    def __init__(self, path: Path, background: bool | None = None, names=None, select: "Selection | None" = None):
         self.path = Path(path)
         self.rows = 0
         self._proc = self._conn = None
+        self.select = None if select is None or select.trivial else select
+        if select is not None:
+            names = select.names
         try:
             self.fh = open(self.path, "w")
             self.fh.write(",".join(columns() if names is None else names) + "\n")
@@ -269,11 +365,19 @@ class CsvWriter:
                 self.fh = open(self.path, "a")
 
     def write(self, block: np.ndarray) -> None:
+        if self.select is not None:
+            block = self.select.rows(block)
+        self._put(block)
+
+    def _put(self, block: np.ndarray) -> None:
+        if not block.shape[0]:
+            return
         try:
             if self._proc is None:
                 self.fh.write(_format_block(block))
             else:
-                self._conn.send(np.ascontiguousarray(block, dtype=float))
+                self._conn.send(np.ascontiguousarray(block, dtype=block.dtype if block.dtype == np.float32
+                                                     else float))
         except OSError as exc:  # the child stopped: its reason, if it gave one
             why = self._child_status(exc) if self._proc is not None else os_cause(exc)
             raise OutputError(f"{self.path}: writing failed ({why})") from None
@@ -292,6 +396,8 @@ class CsvWriter:
 
     def close(self) -> Path:
         try:
+            if self.select is not None:
+                self._put(self.select.finish())  # the last row, if it was off the grid
             if self._proc is None:
                 self.fh.close()
             else:
@@ -337,21 +443,29 @@ class CsvWriter:
 PANDAS_ATTRS = "PANDAS_ATTRS"
 
 
-def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None, names=None) -> Path:
+def write_parquet(path: Path, data: np.ndarray, metadata: dict | None = None, names=None,
+                  select: "Selection | None" = None) -> Path:
     """The series as Parquet (pyarrow), each column's unit in its field metadata and all of
     them in ``attrs["units"]`` of the DataFrame that ``pandas.read_parquet`` returns (the
     schema's PANDAS_ATTRS entry, which pandas writes and reads for ``df.attrs``);
-    ``metadata``: more schema entries (JSON), e.g. ``{"twinlift": {...}}``."""
+    ``metadata``: more schema entries (JSON), e.g. ``{"twinlift": {...}}``; select: a
+    Selection of the rows, columns and precision written (names: data's columns then)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
     names = columns() if names is None else names
+    if select is not None:
+        data, names = select.apply(data), select.names
     units = units_of(names)
-    fields = [pa.field(n, pa.float64(), metadata={"unit": units[n]}) for n in names]
+    kind = pa.float32() if data.dtype == np.float32 else pa.float64()
+    fields = [pa.field(n, kind, metadata={"unit": units[n]}) for n in names]
     meta = {k: json.dumps(v) for k, v in (metadata or {}).items()}
     meta[PANDAS_ATTRS] = json.dumps({"units": {n: units[n] for n in names}})
     schema = pa.schema(fields, metadata=meta)
     cols = np.asfortranarray(data)  # each column contiguous: pyarrow takes it without a strided copy
-    table = pa.Table.from_arrays([pa.array(cols[:, k]) for k in range(cols.shape[1])], schema=schema)
+    # Array.from_buffers, not pa.array: pa.array asks whether its argument is a pandas
+    # object and so imports pandas (about 1 s) into a run that never uses it
+    table = pa.Table.from_arrays([pa.Array.from_buffers(kind, cols.shape[0], [None, pa.py_buffer(cols[:, k])])
+                                  for k in range(cols.shape[1])], schema=schema)
     try:
         pq.write_table(table, path, compression="snappy")
     except OSError as exc:

@@ -17,11 +17,23 @@ import yaml
 from ..errors import UnknownNameError, suggest
 
 
+#: libyaml's loader (C) when PyYAML has it: the same resolver and constructor as
+#: yaml.SafeLoader (so the same values), about 10x faster on these tables (issue 29: the
+#: pure-Python parser took 0.9 s of a warm twinlift-sim)
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 @functools.lru_cache(maxsize=None)
 def _load(resource: str) -> dict:
+    """A shipped table, parsed once per process."""
     package, _, rel = resource.partition(":")
     text = resources.files(package).joinpath(rel).read_text(encoding="utf-8")
-    return yaml.safe_load(text)
+    return yaml.load(text, Loader=_LOADER)  # noqa: S506 - a safe loader (SafeLoader's constructor)
+
+
+def document(resource: str):
+    """The parsed YAML file ``package:relative/path.yaml`` (shared: do not modify it)."""
+    return _load(resource)
 
 
 def read(resource: str, section: str | None = None) -> dict:
