@@ -144,19 +144,54 @@ def section_paper(args, R):
                   "flight_fused_s": fused, "flight_steps_s": steps, "steps_per_s": n / fused}
 
 
+def _sim_run(sim, sets, figures: bool):
+    """(wall s, peak MB, flight s and total s of the run's own summary) of one warm twinlift-sim."""
+    with tempfile.TemporaryDirectory() as d:
+        cmd = [str(sim), str(MISSION), "--out", d, "--overwrite", "--quiet", *sets]
+        dt, mem, _, _ = run_measured(cmd + ([] if figures else ["--no-figures"]))
+        wall = json.loads((Path(d) / "summary.json").read_text()).get("wall_time_s", {})
+    return dt, mem, wall
+
+
 def section_e2e(args, R):
+    """Warm twinlift-sim end to end, with and without figures, over its own trim + flight;
+    with --against DIR the same runs of DIR's checkout (DIR/.venv/bin/twinlift-sim),
+    interleaved with these, so that the before/after ratio comes from one run."""
     print("\n2. twinlift-sim end to end, warm")
     sets = [a for item in shortened(10) for a in ("--set", item)] if args.quick else []
-    times, rss = [], []
-    for _ in range(args.repeat):
-        with tempfile.TemporaryDirectory() as d:
-            dt, mem, _, _ = run_measured([str(BIN / "twinlift-sim"), str(MISSION), "--out", d, "--overwrite",
-                                          "--quiet", *sets])
-        times.append(dt)
-        rss.append(mem)
-    line("twinlift-sim examples/paper_mission.yaml (CSV, Parquet, JSON, 8 figures)", s(best(times)),
-         f"peak memory {min(rss):.0f} MB")
-    R["e2e"] = {"wall_s": best(times), "rss_mb": min(rss)}
+    sims = {"this": BIN / "twinlift-sim"}
+    if args.against:
+        sims["against"] = Path(args.against).resolve() / ".venv" / "bin" / "twinlift-sim"
+    out = {}
+    for figures in (False, True):
+        for sim in sims.values():  # warm each one's compile cache and .pyc files
+            _sim_run(sim, sets, figures)
+        times = {k: [] for k in sims}
+        rss = {k: [] for k in sims}
+        flown = []
+        for _ in range(args.repeat):
+            for k, sim in sims.items():   # interleaved: the same load for both
+                dt, mem, wall = _sim_run(sim, sets, figures)
+                times[k].append(dt)
+                rss[k].append(mem)
+                if k == "this":
+                    flown.append(wall.get("flight", float("nan")) + wall.get("trim_and_setup", 0.0))
+        tag = "with the 8 figures" if figures else "--no-figures"
+        b = best(times["this"])
+        phys = min(flown)
+        line(f"twinlift-sim examples/paper_mission.yaml {tag}", s(b),
+             f"peak memory {min(rss['this']):.0f} MB; {b / phys:.1f} x its own trim + prepare + flight ({s(phys)})")
+        rec = {"wall_s": b, "rss_mb": min(rss["this"]), "trim_prepare_flight_s": phys, "over_physics": b / phys}
+        if "against" in sims:
+            a = best(times["against"])
+            pairs = [x / y for x, y in zip(times["against"], times["this"])]
+            line(f"  the same on {args.against}", s(a),
+                 f"{a / b:.2f} x this (best against best; median of pairs {statistics.median(pairs):.2f})")
+            rec.update(against=str(args.against), against_wall_s=a, speedup=a / b,
+                       speedup_median_pairs=statistics.median(pairs))
+        out["figures" if figures else "no_figures"] = rec
+    R["e2e"] = {**out["figures"], "no_figures": out["no_figures"], "figures": out["figures"],
+                "load_avg": os.getloadavg()}
 
 
 def _background_done(cache: str, limit_s: float = 180.0) -> float:
@@ -479,6 +514,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=None, help="best of N (default 5, quick 2)")
     ap.add_argument("--only", nargs="*", choices=sorted(SECTIONS), help="sections to run")
     ap.add_argument("--json", help="write the figures to this file")
+    ap.add_argument("--against", metavar="DIR", help="e2e: also time DIR's checkout (its .venv), interleaved")
     ap.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:  # its environment is the section's
@@ -493,13 +529,16 @@ def main(argv=None) -> int:
     import casadi
     print(f"twinlift benchmark: {os.cpu_count()} CPUs, Python {sys.version.split()[0]}, CasADi {casadi.__version__}, "
           f"{shutil.which('cc') or 'no C compiler'}; best of {args.repeat}" + (" (quick)" if args.quick else ""))
-    R = {"quick": args.quick, "repeat": args.repeat, "date": time.strftime("%Y-%m-%d")}
+    R = {"quick": args.quick, "repeat": args.repeat, "date": time.strftime("%Y-%m-%d"),
+         "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0], "casadi": casadi.__version__,
+                     "load_avg_start": os.getloadavg()}}
     for name, fn in SECTIONS.items():
         if args.only and name not in args.only:
             continue
         if args.quick and name in QUICK_SKIP and not args.only:
             continue
         fn(args, R)
+    R["machine"]["load_avg_end"] = os.getloadavg()
     if args.json:
         Path(args.json).write_text(json.dumps(R, indent=1) + "\n")
     return 0

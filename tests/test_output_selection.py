@@ -163,3 +163,21 @@ def test_docs_mission_md_names_the_keys_and_every_group():
     assert "output.rate_hz" in rows
     words = set(re.findall(r"`(float\d+)`", rows["output.precision"]))
     assert words == set(typing.get_args(schema.Output.model_fields["precision"].annotation))
+
+
+def test_figures_drawn_by_two_processes_are_the_same_files(short_run, tmp_path):
+    """plots.save_paper_figures with a second (forked) process writes the same bytes as one
+    process does, in FIGURE_NAMES' order; a folder it cannot write is one OutputError."""
+    from twinlift import OutputError
+    from twinlift.io import plots
+    series = {c: short_run.data[:, k] for k, c in enumerate(short_run.flight.columns)}
+    got = {}
+    for n in (1, 2):
+        d = tmp_path / f"p{n}"
+        d.mkdir()
+        got[n] = plots.save_paper_figures(series, d, "png", 60, title="t", processes=n)
+    assert got[1] == got[2] == plots.file_names("png")
+    for name in got[1]:
+        assert (tmp_path / "p1" / name).read_bytes() == (tmp_path / "p2" / name).read_bytes(), name
+    with pytest.raises(OutputError, match="writing the figure failed"):
+        plots.save_paper_figures(series, tmp_path / "missing", "png", 60, processes=2)

@@ -147,7 +147,10 @@ class Run:
         figure_error = None
         if figures and self.flight.steps > 1:
             try:
-                names += plots.save(self.figures(), out.stage, figure_format, dpi)
+                cols = self.flight.columns
+                names += plots.save_paper_figures({c: self.flight.data[:, k] for k, c in enumerate(cols)},
+                                                  out.stage, figure_format, dpi, title=Path(self.mission.source).stem,
+                                                  stopped=self.stopped_text())
             except OutputError as exc:
                 figure_error = exc
         elif figures:

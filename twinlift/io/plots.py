@@ -56,9 +56,10 @@ def envelope(t, y, buckets: int = 1500):
     return t[idx], y[idx]
 
 
-def paper_figures(series, title: str = "", stopped: str | None = None) -> dict:
+def paper_figures(series, title: str = "", stopped: str | None = None, names=None) -> dict:
     """{name: matplotlib Figure} of Figs. 5-12. series: a mapping of the series' columns
-    (t in s, the columns of timeseries.csv). stopped: None, or why the run stopped (shown)."""
+    (t in s, the columns of timeseries.csv). stopped: None, or why the run stopped (shown).
+    names: only these of FIGURE_NAMES (default: all)."""
     from matplotlib.figure import Figure
 
     t = series["t"]
@@ -66,6 +67,8 @@ def paper_figures(series, title: str = "", stopped: str | None = None) -> dict:
     note = f" [INCOMPLETE: {stopped}]" if stopped else ""
 
     def fig(name, ylabel, lines, caption):
+        if names is not None and name not in names:
+            return
         f = Figure(figsize=(7.0, 3.6))
         ax = f.add_subplot()
         for y, label, style in lines:
@@ -121,3 +124,70 @@ def save(figures: dict, folder, fmt: str = "png", dpi: int = 110) -> list[str]:
             raise OutputError(f"{path}: writing the figure failed ({os_cause(exc)})") from None
         names.append(path.name)
     return names
+
+
+#: the series' columns the figures read
+FIGURE_COLUMNS = ("t", "x4", "y4", "z4", "xbar_c", "ybar_c", "z4_c", "phi1", "phi2", "theta1", "theta2",
+                  "psi1", "psi2", "yc_psi1", "T1", "T2", "T3", "T4", "ax4_aero", "ay4_aero", "az4_aero")
+
+
+def _save_child(conn, series, folder, fmt, dpi, title, stopped, names) -> None:
+    """The second figure process: draws and writes `names`, reports ("ok", files) or
+    ("error", message) back."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)   # the parent turns a Ctrl-C into a clean stop
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    try:
+        conn.send(("ok", save(paper_figures(series, title, stopped, names), folder, fmt, dpi)))
+    except BaseException as exc:  # noqa: BLE001 - reported to the parent, which raises it
+        conn.send(("error", str(exc)))
+
+
+def save_paper_figures(series, folder, fmt: str = "png", dpi: int = 110, title: str = "",
+                       stopped: str | None = None, processes: int | None = None) -> list[str]:
+    """Draw and write Figs. 5-12 into folder; returns the file names (FIGURE_NAMES' order).
+
+    Drawing (Agg) is what figures cost (about 0.1 s each), so with processes = 2 (the
+    default on a machine with 2 or more cores; TWINLIFT_FIGURE_PROCESS=0 turns it off) a
+    forked child draws every other figure while this process draws the rest: the files
+    are the same, byte for byte. A child that cannot be started leaves all of them here;
+    a figure that fails to write raises OutputError."""
+    import os
+    from ..errors import OutputError
+    from .results import _mp_context
+    if processes is None:
+        processes = 2 if (os.cpu_count() or 1) >= 2 and os.environ.get("TWINLIFT_FIGURE_PROCESS", "1") != "0" else 1
+    series = {c: series[c] for c in FIGURE_COLUMNS}
+    import matplotlib.figure  # noqa: F401 - imported once, before the fork, for both processes
+    import matplotlib.backends.backend_agg  # noqa: F401
+    proc = None
+    if processes > 1:
+        ctx = _mp_context()
+        try:
+            conn, child = ctx.Pipe(duplex=False)
+            proc = ctx.Process(target=_save_child, name="twinlift-figures", daemon=True,
+                               args=(child, series, str(folder), fmt, dpi, title, stopped, FIGURE_NAMES[0::2]))
+            proc.start()
+            child.close()
+        except (OSError, ValueError, RuntimeError, ImportError):
+            proc = None
+    mine = FIGURE_NAMES[1::2] if proc is not None else FIGURE_NAMES
+    try:
+        done = save(paper_figures(series, title, stopped, mine), folder, fmt, dpi)
+    finally:
+        if proc is not None:
+            try:
+                status, info = conn.recv() if conn.poll(600) else ("error", "the figure process did not answer")
+            except (EOFError, OSError):
+                status, info = "error", "the figure process stopped without a word"
+            proc.join(5)
+            if proc.is_alive():
+                proc.kill()
+                proc.join()
+            conn.close()
+    if proc is not None:
+        if status != "ok":
+            raise OutputError(info)
+        done = done + info
+    order = {f"{n}.{fmt}": k for k, n in enumerate(FIGURE_NAMES)}
+    return sorted(done, key=order.__getitem__)
