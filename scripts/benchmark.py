@@ -325,7 +325,8 @@ def section_campaign(args, R):
     except ImportError:
         line("twinlift.campaign", "not available")
         return
-    R["campaign"] = benchmark_throughput(MISSION, samples=8 if args.quick else 16, line=line)
+    R["campaign"] = benchmark_throughput(MISSION, samples=8 if args.quick else args.samples, line=line)
+    R["campaign"]["load_avg"] = os.getloadavg()
 
 
 def plant_variants() -> dict:
@@ -514,6 +515,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=None, help="best of N (default 5, quick 2)")
     ap.add_argument("--only", nargs="*", choices=sorted(SECTIONS), help="sections to run")
     ap.add_argument("--json", help="write the figures to this file")
+    ap.add_argument("--samples", type=int, default=24, help="campaign: samples per measurement (default 24)")
     ap.add_argument("--against", metavar="DIR", help="e2e: also time DIR's checkout (its .venv), interleaved")
     ap.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)

@@ -28,9 +28,11 @@ cluster), summary.txt (the table), fig_histograms.png, fig_vs_<name>.png, fig_en
 
 from __future__ import annotations
 
+import contextlib
 import json
 import platform
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -402,7 +404,12 @@ class Campaign:
                 raise Interrupted(f"{stop.reason}: {len(folder.done)} of {self.size} samples flown; "
                                   f"{self._kept(folder)}", stop.signal_name)
             meta["status"] = status
-            result = self._finish(folder, meta, figures=figures and status == "complete")
+            try:
+                result = self._finish(folder, meta, figures=figures and status == "complete")
+            finally:
+                closing, self._closing = getattr(self, "_closing", None), None
+                if closing is not None:
+                    closing.join()
             folder.commit()   # --overwrite: the complete new campaign swapped in (else nothing to do)
             result.out = folder.final
         if status == "interrupted":
@@ -432,18 +439,33 @@ class Campaign:
     def _execute(self, todo, reps, workers, scheduler, save_series, retries, stop, on_result, tick, meta,
                  timing) -> str:
         warm_jobs = [self.job(i) for i in reps]
+        here = None
         if not scheduler:
-            # the embedded workers share this machine's compile cache: compile (at most) once, here
+            # the embedded workers share this machine's compile cache: compile (at most) once,
+            # here, in a thread while the cluster starts (its processes import distributed and
+            # twinlift meanwhile: 1-2 s that were paid after this warm-up; issue 29); the
+            # workers warm up only after it, so they never compile the same step themselves
             from .worker import warm
-            t = time.perf_counter()
-            for job in warm_jobs:
-                warm(job, pool=False)
-            timing["compile_here_s"] = time.perf_counter() - t
-        if stop.reason:
-            return "interrupted"
+
+            def compile_here():
+                t = time.perf_counter()
+                for job in warm_jobs:
+                    warm(job, pool=False)   # never raises
+                timing["compile_here_s"] = time.perf_counter() - t
+            here = threading.Thread(target=compile_here, name="twinlift-compile-here", daemon=True)
+            here.start()
         t = time.perf_counter()
-        with open_cluster(workers=workers, scheduler=scheduler) as (client, info):
+        try:
+            cluster = open_cluster(workers=workers, scheduler=scheduler)
+            client, info = cluster.__enter__()
+        finally:
+            if here is not None:
+                here.join()
+        with contextlib.ExitStack() as close:
+            close.push(cluster.__exit__)
             timing["cluster_start_s"] = time.perf_counter() - t
+            if stop.reason:
+                return "interrupted"
             meta["cluster"] = info
             try:
                 from .worker import versions
@@ -462,6 +484,12 @@ class Campaign:
             status = collect(client, jobs, on_result, stop, tick=tick, retries=retries)
             timing["execution_s"] = time.perf_counter() - t
             timing["samples_flown"] = len(todo)
+            if status == "complete":
+                # closed in a thread while the results are written (run() joins it before it
+                # returns): the workers' shut-down is mostly waiting
+                exit_ = close.pop_all()
+                self._closing = threading.Thread(target=exit_.close, name="twinlift-cluster-close", daemon=True)
+                self._closing.start()
             t = time.perf_counter()
         timing["cluster_close_s"] = time.perf_counter() - t
         return status

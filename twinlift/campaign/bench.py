@@ -65,24 +65,36 @@ def benchmark_throughput(mission_path, samples: int = 16, line=None, workers=(1,
         spec = {"mission": str(mission_path), "samples": samples, "seed": 1,
                 "vary": [{"name": "m4", "distribution": "normal", "mean": m4, "std_pct": 1.0}]}
         with tempfile.TemporaryDirectory(prefix="twinlift-bench-") as d:
+            t_all = time.perf_counter()
             res = Campaign.from_dict(spec, source="<benchmark>").run(Path(d) / "out", workers=w, progress=False,
                                                                      figures=False)
+            wall = time.perf_counter() - t_all
         ex = res.timing["execution_s"]
         rate = samples * 60.0 / ex
         ideal_w = min(w, cores) * 60.0 / t1
+        # per-sample overhead: what a worker spends per sample beyond the sample flown alone
+        # in this process (t1): scheduling, sending the job and the row, the journal
+        overhead = ex * min(w, cores) / samples - t1
         out["workers"][w] = {"samples_per_min": rate, "execution_s": ex, "pct_of_ideal": 100.0 * rate / ideal_w,
+                             "wall_s": wall, "per_sample_overhead_s": overhead,
                              "cluster_start_s": res.timing.get("cluster_start_s"),
+                             "compile_here_s": res.timing.get("compile_here_s"),
                              "warm_up_s": res.timing.get("warm_up_s"), "complete": res.stats["complete"]}
         line(f"embedded cluster, {w} worker{'s' if w > 1 else ''}: {samples} samples", f"{rate:.0f} /min",
              f"{100.0 * rate / ideal_w:.0f} % of the ideal on {min(w, cores)} core{'s' if min(w, cores) > 1 else ''}; "
              f"{res.stats['complete']}/{samples} complete")
         line("  start-up + warm-up of that cluster (once per campaign)",
              f"{res.timing.get('cluster_start_s', 0) + res.timing.get('warm_up_s', 0):.1f} s")
+        line("  the whole campaign as the user waits for it (start included)", f"{wall:.1f} s",
+             f"per-sample overhead {overhead * 1000:+.0f} ms against a sample flown alone")
     lo, hi = min(workers), max(workers)
     if lo != hi:
         sp = out["workers"][hi]["samples_per_min"] / out["workers"][lo]["samples_per_min"]
         out["speedup"] = sp
-        line(f"{hi} workers against {lo}", f"{sp:.2f} x", "(target >= 1.7 x on 2 cores)")
+        line(f"{hi} workers against {lo}", f"{sp:.2f} x", "(samples per minute)")
+        spw = out["workers"][lo]["wall_s"] / out["workers"][hi]["wall_s"]
+        out["speedup_wall"] = spw
+        line(f"{hi} workers against {lo}, cluster start included", f"{spw:.2f} x", "(target >= 1.8 x on 2 cores)")
     pct = 100.0 * out["workers"][hi]["samples_per_min"] / ideal
     out["pct_of_ideal"] = pct
     line(f"{hi} workers against the ideal on {cores} cores", f"{pct:.0f} %", "(target >= 80 %)")
