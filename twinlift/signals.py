@@ -192,6 +192,16 @@ DRIVE_STATES = tuple(f"{d}_{n}" for n in (1, 2) for d in ("omega_mr", "P_lag", "
 ND = len(DRIVE_STATES)
 #: what the drive train gives per step: each main rotor's speed (rad/s), the power available (hp)
 DRIVE_OUT = ("omega_mr_1", "omega_mr_2", "P_avail_1", "P_avail_2")
+#: the events' per-step input (mission.events; twinlift.flight.events): engine e of
+#: helicopter n's share of its rated power, engine_n_e (1 running, 0 failed), and cable k's
+#: stiffness and damping factor, cable_k (1 intact, 0 broken; cable k as in
+#: modeling/bodies.py: 1 heli 1 to bar, 2 heli 2 to bar, 3 and 4 bar to load)
+EVENT_INPUTS = ("engine_1_1", "engine_1_2", "engine_2_1", "engine_2_2", "cable_1", "cable_2", "cable_3", "cable_4")
+#: the cables that carry the load (what a release cuts)
+LOAD_CABLES = (3, 4)
+#: the series' columns of the events' state: engines out per helicopter (0, 1, 2), each cable intact (1) or not (0)
+EVENT_COLUMNS = ("engines_out_1", "engines_out_2", "cable_intact_1", "cable_intact_2", "cable_intact_3",
+                 "cable_intact_4")
 #: carried state s of the closed loop: x (48), the lagged control u(t - dt) (8), the
 #: outer loop's integral states (14), the dynamic rotor's states (10; carried unchanged by
 #: the quasi-steady plant: structure.Plant.rotor_model), the drive train's states (6; carried
@@ -221,7 +231,8 @@ STEP_OUT = Layout([("u", NU), ("u_in", NU), ("u_out", NU), ("sas_delta_in", NU),
 #: the series' columns (timeseries.csv, .parquet; twinlift.io.results.columns) by group, in
 #: the series' order: the words `output.columns` of a mission file may use beside single
 #: column names. "drive" is there only with engines (structure.Plant.drive), "measured"
-#: only with sensors (structure.Structure.sensors); "t" is always written.
+#: only with sensors (structure.Structure.sensors), "events" only with mission.events
+#: (structure.Structure.events); "t" is always written.
 SERIES_GROUPS = {
     "time": ("t",),
     "state": STATE,
@@ -240,8 +251,9 @@ SERIES_GROUPS = {
     "power": ("P_mr_1", "P_tr_1", "P_mr_2", "P_tr_2"),
     "drive": DRIVE_OUT,
     "measured": tuple(f"measured_{n}" for n in STATE),
+    "events": EVENT_COLUMNS,
 }
-#: the groups a series has only with engines (drive) or sensors (measured)
-SERIES_OPTIONAL = ("drive", "measured")
+#: the groups a series has only with engines (drive), sensors (measured) or events (events)
+SERIES_OPTIONAL = ("drive", "measured", "events")
 #: every column a series can have
 SERIES_COLUMNS = tuple(c for cols in SERIES_GROUPS.values() for c in cols)

@@ -62,6 +62,9 @@ PlantFlapping = Literal["lagged", "physical"]
 ControllerRotor = Literal["quasi_steady", "frozen"]
 Outputs = Literal["paper", "attachment"]
 ControllerKind = Literal["paper", "lqr", "robust", "custom"]
+#: the kinds of mission.events (twinlift.flight.events): not a structural choice (an event's
+#: kind and time are run-time inputs of the step), the words of the key
+EventKind = Literal["engine_failure", "cable_break", "release"]
 
 CABLES: tuple = get_args(Cables)
 ROTOR_MODELS: tuple = get_args(RotorModel)
@@ -71,6 +74,7 @@ PLANT_FLAPPING: tuple = get_args(PlantFlapping)
 CONTROLLER_ROTORS: tuple = get_args(ControllerRotor)
 OUTPUT_SETS: tuple = get_args(Outputs)
 CONTROLLER_KINDS: tuple = get_args(ControllerKind)
+EVENT_KINDS: tuple = get_args(EventKind)
 
 
 def words(values: tuple) -> str:

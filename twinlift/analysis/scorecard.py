@@ -225,6 +225,9 @@ def summary(setup, flight, wall_seconds: float, trim_seconds: float) -> dict:
         "paper_claims": {},
         "checks": {},
         "metrics": {},
+        # what happened, by time: the injected events that acted (mission.events,
+        # twinlift.flight.events.Schedule.record), merged with any a flight detects
+        "events": [] if getattr(setup, "events", None) is None else setup.events.record(int(flight.steps)),
     }
     if flight.failure is not None:
         f = flight.failure

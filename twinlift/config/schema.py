@@ -32,7 +32,7 @@ from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, field_va
 from .. import signals, vocabulary
 from ..errors import suggest
 from ..io import tables
-from ..vocabulary import Cables, ControllerKind, ControllerRotor, Engines, Integrator, PlantFlapping, RotorModel
+from ..vocabulary import Cables, ControllerKind, ControllerRotor, Engines, EventKind, Integrator, PlantFlapping, RotorModel
 from .messages import At
 from .yamlio import show
 
@@ -44,6 +44,7 @@ Int = Annotated[int, Strict()]
 MAX_STEPS = 1_000_000       # steps of one run: 3.5 h at the paper's 0.0125 s, about 1.3 GB in memory
 MAX_SEGMENTS = 10_000
 MAX_GUSTS = 1_000
+MAX_EVENTS = 100
 MAX_STRING = 4_096
 
 
@@ -623,6 +624,43 @@ class Failure(_Strict):
     min_trim_margin_deg: Number = Field(2.0, ge=0.0, le=30.0)
 
 
+class Event(_Strict):
+    """One of `mission.events` (twinlift.flight.events): at time_s (s from the start; it acts
+    from the first time step at or after it) an engine fails (kind engine_failure: helicopter
+    1 or 2, engine 1 or 2; needs system.engines.model: t700), a cable breaks (cable_break:
+    cable 1 ... 4; needs system.cables: elastic) or the load is released (release: cables 3
+    and 4, which carry it; elastic cables)."""
+
+    kind: EventKind
+    time_s: Number = Field(ge=0)
+    helicopter: Optional[Int] = None
+    engine: Optional[Int] = None
+    cable: Optional[Int] = None
+
+    @model_validator(mode="after")
+    def _fields(self):
+        wants = {"engine_failure": {"helicopter": (1, 2), "engine": (1, 2)}, "cable_break": {"cable": (1, 2, 3, 4)},
+                 "release": {}}[self.kind]
+        for key in ("helicopter", "engine", "cable"):
+            v = getattr(self, key)
+            if key in wants and v is None:
+                raise At((key,), f"expected {' or '.join(map(str, wants[key]))} (which {key} the {self.kind} "
+                                 f"is of), got nothing")
+            if key in wants and v not in wants[key]:
+                raise At((key,), f"expected {', '.join(map(str, wants[key][:-1]))} or {wants[key][-1]}, got {v}")
+            if key not in wants and v is not None:
+                raise At((key,), f"expected no {key} with kind: {self.kind}"
+                                 f"{' (it cuts cables 3 and 4, the load cables)' if self.kind == 'release' else ''}"
+                                 f", got {v}")
+        return self
+
+    def targets(self) -> tuple:
+        """The signals.EVENT_INPUTS names this event sets to 0."""
+        if self.kind == "engine_failure":
+            return (f"engine_{self.helicopter}_{self.engine}",)
+        return tuple(f"cable_{k}" for k in ((self.cable,) if self.kind == "cable_break" else signals.LOAD_CABLES))
+
+
 class FlightPlan(_Strict):
     """The `mission:` section: how the closed loop is flown and what it is commanded."""
 
@@ -644,6 +682,9 @@ class FlightPlan(_Strict):
     heading: Heading = Field(default_factory=Heading)
     swing_damping: SwingDamping = Field(default_factory=SwingDamping)
     failure: Failure = Field(default_factory=Failure)
+    #: injected failures and the load's release (twinlift.flight.events): run-time inputs
+    #: of the step, so their kinds and times recompile nothing
+    events: list[Event] = Field(default_factory=list, max_length=MAX_EVENTS)
 
     @field_validator("controller_model_parameters")
     @classmethod
@@ -689,6 +730,16 @@ class FlightPlan(_Strict):
             if self.route is not None and any(ch != "height" for ch in from_file):
                 raise At(("route",), "expected no route with mission.commands giving xbar, ybar or heading "
                                      "(the route makes those channels)")
+        hit: dict[str, int] = {}
+        for k, e in enumerate(self.events):
+            if e.time_s >= self.end_time_s:
+                raise At(("events", k, "time_s"), f"expected a time before mission.end_time_s = "
+                                                  f"{self.end_time_s:g} s, got {e.time_s:g}")
+            for name in e.targets():
+                if name in hit:
+                    raise At(("events", k), f"expected each engine to fail and each cable to break once, got "
+                                            f"{name} again (events[{hit[name]}] has it)")
+                hit[name] = k
         last: dict[str, tuple[int, Segment]] = {}
         for k, s in enumerate(self.segments):
             end = s.start_s + s.duration_s
@@ -778,6 +829,14 @@ class MissionFile(_Strict):
                     raise At(("system", "aero", "uh60", k),
                              f"expected 1 or no entry with system.rotor_model: dynamic (its Pitt-Peters inflow has the "
                              f"skew and the moment forcing, and its trim their steady state; docs/uh60.md 11.7), got 0")
+        for k, e in enumerate(self.mission.events):
+            if e.kind == "engine_failure" and self.system.engines.model == "none":
+                raise At(("mission", "events", k, "kind"), "expected system.engines.model: t700 for an "
+                         "engine_failure (the rotor speed a state: docs/engines.md), got system.engines.model: none")
+            if e.kind != "engine_failure" and self.system.cables != "elastic":
+                raise At(("mission", "events", k, "kind"), f"expected system.cables: elastic for a {e.kind} (the "
+                         f"inelastic model's cables are constraints that cannot go slack or break), got "
+                         f"system.cables: {self.system.cables}")
         self._output()
         for k, g in enumerate(self.atmosphere.gusts):
             if g.start_s > self.mission.end_time_s:
@@ -789,7 +848,7 @@ class MissionFile(_Strict):
 
     def _output(self):
         """output.rate_hz divides the step rate; output.columns names only what this
-        mission's series has (drive: with engines; measured: with sensors)."""
+        mission's series has (drive: with engines; measured: with sensors; events: with events)."""
         from .. import timebase
         o, dt = self.output, self.mission.time_step_s
         if o.rate_hz is not None:
@@ -797,8 +856,10 @@ class MissionFile(_Strict):
                 timebase.every_of(o.rate_hz, dt, f"with mission.time_step_s = {dt:g} s")
             except ValueError as e:
                 raise At(("output", "rate_hz"), str(e)) from None
-        have = {"drive": self.system.engines.model != "none", "measured": self.mission.sensors is not None}
-        why = {"drive": "with system.engines (model other than none)", "measured": "with mission.sensors"}
+        have = {"drive": self.system.engines.model != "none", "measured": self.mission.sensors is not None,
+                "events": bool(self.mission.events)}
+        why = {"drive": "with system.engines (model other than none)", "measured": "with mission.sensors",
+               "events": "with mission.events"}
         for k, name in enumerate(o.columns or ()):
             for g in signals.SERIES_OPTIONAL:
                 if (name == g or name in signals.SERIES_GROUPS[g]) and not have[g]:

@@ -75,7 +75,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     K = st.chunk
     drive = st.structure.plant.drive
     sensed = st.structure.sensors
-    ncols = len(results.columns(drive, sensed))
+    evented = setup.events is not None
+    ncols = len(results.columns(drive, sensed, evented))
     data = np.empty((setup.n_steps + 1, ncols))  # preallocated: no copy at the end
     s = simulate.carried_state(st.structure, setup.trim.x, setup.trim.u, setup.plant_aero, setup.rho,
                                setup.air(np.zeros(1))[signals.AIR.slice("plant"), 0])
@@ -102,6 +103,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
         sens = {} if not st.structure.sensors else {"sensors": setup.sensors.errors(steps)}
         if setup.timing is not None:
             sens.update(setup.timing.inputs(steps))
+        if evented:  # the engines' and cables' factors of these steps (twinlift.flight.events)
+            sens["events"] = setup.events.inputs(steps)
         S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, const, **sens)
         out = simulate.split_outputs(OUT)
         out["sigma_min"], out["rank_D"] = singular_values(out["D"])
@@ -109,6 +112,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
         if sensed:  # what the law saw: the series' measured_ columns
             delay = 0 if setup.timing is None else setup.timing.sensor_delay
             out["measured"] = setup.sensors.measured(X, steps, st.carried, delay)
+        if evented:
+            out["events"] = sens["events"]
         return S, out, X, airs, yc
 
     while done < setup.n_steps:
@@ -121,7 +126,7 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
             X, t, airs = X[:, :n], t[:n], airs[:, :n]
             out = {k: v[..., :n] for k, v in out.items()}
             yc = yc[:, :n]
-        block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive, out.get("measured"))
+        block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive, out.get("measured"), out.get("events"))
         for sink in sinks:
             sink.write(block)
         data[rows:rows + block.shape[0]] = block
@@ -147,11 +152,11 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
         else:  # the last row: the state the run ended in (t_end, or the interruption)
             t = np.array([done * setup.dt])
             _, out, X, airs, yc = chunk(s, t, final=True)
-            block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive, out.get("measured"))
+            block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive, out.get("measured"), out.get("events"))
             for sink in sinks:
                 sink.write(block)
             data[rows:rows + 1] = block
             rows += 1
     return Flight(data=data[:rows], complete=failure is None and not interrupted, failure=failure,
                   interrupted=interrupted, wall_seconds=time.perf_counter() - t0, steps=done,
-                  final_state=s, columns=results.columns(drive, sensed))
+                  final_state=s, columns=results.columns(drive, sensed, evented))

@@ -164,7 +164,8 @@ class Mission:
         s, m = self.config.system, self.config.mission
         return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model, s.engines.model), integrator=m.integrator,
                          plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor,
-                         controller=self.controller, sensors=m.sensors is not None, **self._lines())
+                         controller=self.controller, sensors=m.sensors is not None, events=bool(m.events),
+                         **self._lines())
 
     def _lines(self) -> dict:
         """The structure's delay lines (twinlift.control.timing) of mission.controller.rate_hz,
@@ -297,6 +298,9 @@ class Mission:
         from ..control.sensors import Sensors
         setup.sensors = Sensors.of(c)
         setup.timing = self.timing()
+        if m.events:
+            from .events import Schedule
+            setup.events = Schedule(m.events, m.time_step_s)
         setup.air = air_data.provider(setup)
         setup.warnings = preflight_warnings(setup)
         for w in setup.warnings:
@@ -369,6 +373,7 @@ class Setup:
     air: object = None            # air.points.Provider: the air each body meets
     sensors: object = None        # control.sensors.Sensors: the measurement errors (None: the true state)
     timing: object = None         # control.timing.Timing: the delay lines' per-step inputs (None: no lines)
+    events: object = None         # flight.events.Schedule: the events' per-step input (None: no events)
     commands: object = None       # control.commands.Commands
     warnings: list = field(default_factory=list)
 

@@ -115,6 +115,9 @@ def _slack(c: Chunk):
     if c.monitor.setup.structure.plant.cables != "elastic":
         return None
     T, f = c.out["T"], c.f
+    if "events" in c.out:  # a broken cable (mission.events) carries nothing: not a slack one
+        cut = c.out["events"][[signals.EVENT_INPUTS.index(f"cable_{k}") for k in (1, 2, 3, 4)]] == 0.0
+        T = np.where(cut, np.inf, T)
     return T.min(axis=0) <= f.min_tension_lb, lambda k: (
         f"cable {int(np.argmin(T[:, k])) + 1} went slack: tension {T[:, k].min():.4g} lb at or below "
         f"failure.min_tension_lb = {f.min_tension_lb:g} lb (the elastic model assumes taut cables)")
@@ -227,6 +230,11 @@ class Monitor:
         if hit is not None and kind != FailureKind.SATURATION and since[hit] is not None:
             t0, which = since[hit]
             cause += f"; the controls had been saturated since t = {t0:.2f} s ({which} first)"
+        if hit is not None and self.setup.events is not None:  # what had happened (mission.events)
+            from .events import describe
+            acted = [e for e in self.setup.events.record(int(round(t[hit] / self.setup.dt)) + 1)]
+            if acted:
+                cause += f"; it followed {', '.join(describe(e) for e in acted)}"
         return hit, cause, kind
 
     def _saturation_runs(self, t, sat):

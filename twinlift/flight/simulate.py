@@ -51,6 +51,7 @@ import numpy as np
 
 from .. import compiled, signals
 from ..control import feedback, sas
+from . import events as event_inputs
 from . import integrators
 from ..model import drivetrain, equations, system
 from ..model.structure import Structure
@@ -112,11 +113,13 @@ def extra_inputs(structure: Structure | None) -> tuple:
     """The per-step inputs of a structure's components after the air: "sensor" (the
     measurement error, signals.STATE, internal units: twinlift.control.sensors) when it has
     sensors, "hold" (the control line's flag and delay, twinlift.control.timing) and
-    "sensor_hold" (the measurement line's delay) when it has those lines."""
+    "sensor_hold" (the measurement line's delay) when it has those lines, "events" (the
+    engine and cable factors, signals.EVENT_INPUTS: twinlift.flight.events) when it has
+    events."""
     if structure is None:
         return ()
     return tuple(n for n, on in (("sensor", structure.sensors), ("hold", structure.control_line is not None),
-                                 ("sensor_hold", bool(structure.sensor_line))) if on)
+                                 ("sensor_hold", bool(structure.sensor_line)), ("events", structure.events)) if on)
 
 
 def step_inputs(structure: Structure | None = None) -> tuple:
@@ -135,6 +138,7 @@ def extra_sizes(structure: Structure) -> dict:
         sizes["hold"] = structure.control_line + 2
     if structure.sensor_line:
         sizes["sensor_hold"] = structure.sensor_line + 1
+    sizes["events"] = event_inputs.N_INPUTS
     return {n: sizes[n] for n in extra_inputs(structure)}
 
 
@@ -279,6 +283,16 @@ def _plant_symbols():
 _PLANT_INPUTS = ["x", "u", "u_prev", "air", "plant_parameters", "plant_aero", "rho"]
 
 
+def _events(structure: Structure, p):
+    """([ev], ["events"], p with the cable factors, the engine shares) of a plant part of a
+    structure with events (twinlift.flight.events: ev its last input); ([], [], p, None)
+    without."""
+    if not structure.events:
+        return [], [], p, None
+    ev = ca.SX.sym("events", event_inputs.N_INPUTS)
+    return [ev], ["events"], event_inputs.cable_parameters(p, ev), event_inputs.engine_shares(ev)
+
+
 def _rotor(f, flapping, u, u_prev, a, rho, air):
     """The plant's rotor state at a stage (Eq. 41): at time t + tau dt it follows
     u(t + tau dt - dt), the previous step's control until the end of the step and this
@@ -298,45 +312,50 @@ def plant_first_stage(structure: Structure, name: str = "plant_first") -> ca.Fun
     rotor states r as one more input and gives r' too."""
     plant = structure.plant
     if plant.dynamic:
-        return _dynamic_first_stage(plant, name)
+        return _dynamic_first_stage(structure, name)
     if plant.drive:
         return _drive_first_stage(structure, name)
     f = system.functions(plant)
-    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    x, u, u_prev, air, p0, a, rho = _plant_symbols()
+    ev, ev_name, p, _ = _events(structure, p0)
     z0 = _rotor(f, structure.plant_flapping, u, u_prev, a, rho, air)(x, 0.0)
     x2dot0, T = f["accel"](x, u, z0, p, a, rho, air)
     w, power = f["wrench"](x, u, z0, a, rho, air)
     len_err = equations.fn("length_error")(x[:signals.NX1], p)
     nz = system.NZ
     flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
-    return ca.Function(name, [x, u, u_prev, air, p, a, rho], [x2dot0, T, flap, w[18:21], len_err, power],
-                       _PLANT_INPUTS, ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power"])
+    return ca.Function(name, [x, u, u_prev, air, p0, a, rho, *ev], [x2dot0, T, flap, w[18:21], len_err, power],
+                       _PLANT_INPUTS + ev_name, ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power"])
 
 
-def _dynamic_first_stage(plant, name):
+def _dynamic_first_stage(structure, name):
     """plant_first_stage of the dynamic plant: (x, u, u_prev, air, plant_parameters, plant_aero,
     rho, r) -> (x2', T,
     flapping, load aerodynamic force, cable-length error, rotor powers, r'). The rotor follows
-    the control held over the step (u); u_prev is not used."""
-    f = system.functions(plant)
-    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    the control held over the step (u); u_prev is not used. With events, their input last."""
+    f = system.functions(structure.plant)
+    x, u, u_prev, air, p0, a, rho = _plant_symbols()
+    ev, ev_name, p, _ = _events(structure, p0)
     r = ca.SX.sym("r", signals.NR)
     r_dot, z0, hm = f["rotor_dynamics"](x, u, r, a, rho, air)
     x2dot0, T, w, power = f["accel_h"](x, u, z0, hm, p, a, rho, air)
     len_err = equations.fn("length_error")(x[:signals.NX1], p)
     nz = system.NZ
     flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
-    return ca.Function(name, [x, u, u_prev, air, p, a, rho, r], [x2dot0, T, flap, w[18:21], len_err, power, r_dot],
-                       [*_PLANT_INPUTS, "r"],
+    return ca.Function(name, [x, u, u_prev, air, p0, a, rho, r, *ev],
+                       [x2dot0, T, flap, w[18:21], len_err, power, r_dot], [*_PLANT_INPUTS, "r", *ev_name],
                        ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power", "r_dot"])
 
 
-def _dynamic_rest(plant, integrator, name):
+def _dynamic_rest(structure, name):
     """plant_rest of the dynamic plant: (x, u, u_prev, air, plant_parameters, plant_aero, rho,
     dt, x2' and r' of the first stage, r) -> (x_next, drift, r_next): the rotor states are
-    integrated with the velocities (the integrator's second-order part), by the same stages."""
+    integrated with the velocities (the integrator's second-order part), by the same stages.
+    With events, their input last."""
+    plant, integrator = structure.plant, structure.integrator
     f = system.functions(plant)
-    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    x, u, u_prev, air, p0, a, rho = _plant_symbols()
+    ev, ev_name, p, _ = _events(structure, p0)
     dt = ca.SX.sym("dt")
     x2dot0 = ca.SX.sym("x2dot0", signals.NX - signals.NX1)
     r = ca.SX.sym("r", signals.NR)
@@ -360,8 +379,8 @@ def _dynamic_rest(plant, integrator, name):
     drift = equations.fn("length_error")(x1n, p)
     if plant.cables == "inelastic":
         xn = equations.projection_function()(xn, p)
-    return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0, r_dot0, r], [xn, drift, x2en[n2:]],
-                       [*_PLANT_INPUTS, "dt", "x2dot0", "r_dot0", "r"], ["x_next", "drift", "r_next"])
+    return ca.Function(name, [x, u, u_prev, air, p0, a, rho, dt, x2dot0, r_dot0, r, *ev], [xn, drift, x2en[n2:]],
+                       [*_PLANT_INPUTS, "dt", "x2dot0", "r_dot0", "r", *ev_name], ["x_next", "drift", "r_next"])
 
 
 def _drive_rotor(f, flapping, u, u_prev, a, rho, air):
@@ -378,17 +397,18 @@ def _drive_first_stage(structure, name):
     (x2', T, flapping, load aerodynamic force, cable-length error, rotor powers, d', drive):
     d the drive states (signals.DRIVE_STATES), drive its outputs (signals.DRIVE_OUT)."""
     f = system.functions(structure.plant)
-    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    x, u, u_prev, air, p0, a, rho = _plant_symbols()
+    ev, ev_name, p, shares = _events(structure, p0)
     d = ca.SX.sym("d", signals.ND)
     om = ca.vertcat(*drivetrain.omega_of(d))
     z0 = _drive_rotor(f, structure.plant_flapping, u, u_prev, a, rho, air)(x, 0.0, om)
     x2dot0, T, w, power = f["accel_om"](x, u, z0, om, p, a, rho, air)
-    d_dot, drive = drivetrain.system_derivatives(d, power, system.aero_tables(a)[0], rho)
+    d_dot, drive = drivetrain.system_derivatives(d, power, system.aero_tables(a)[0], rho, shares)
     len_err = equations.fn("length_error")(x[:signals.NX1], p)
     nz = system.NZ
     flap = ca.vertcat(uh60.flapping(z0[:nz]), uh60.flapping(z0[nz:]))
-    return ca.Function(name, [x, u, u_prev, air, p, a, rho, d],
-                       [x2dot0, T, flap, w[18:21], len_err, power, d_dot, drive], [*_PLANT_INPUTS, "d"],
+    return ca.Function(name, [x, u, u_prev, air, p0, a, rho, d, *ev],
+                       [x2dot0, T, flap, w[18:21], len_err, power, d_dot, drive], [*_PLANT_INPUTS, "d", *ev_name],
                        ["x2dot", "T", "flapping", "load_aero_force", "length_error", "power", "d_dot", "drive"])
 
 
@@ -399,7 +419,8 @@ def _drive_rest(structure, name):
     second-order part), by the same stages, as the dynamic rotor's states are."""
     plant = structure.plant
     f = system.functions(plant)
-    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    x, u, u_prev, air, p0, a, rho = _plant_symbols()
+    ev, ev_name, p, shares = _events(structure, p0)
     dt = ca.SX.sym("dt")
     n2 = signals.NX - signals.NX1
     x2dot0 = ca.SX.sym("x2dot0", n2)
@@ -418,22 +439,23 @@ def _drive_rest(structure, name):
         xs, ds = ca.vertcat(x1_, x2e_[:n2]), x2e_[n2:]
         om = ca.vertcat(*drivetrain.omega_of(ds))
         x2dot, _, _, power = f["accel_om"](xs, u, rotor(xs, tau, om), om, p, a, rho, air)
-        return ca.vertcat(x2dot, drivetrain.system_derivatives(ds, power, P, rho)[0])
+        return ca.vertcat(x2dot, drivetrain.system_derivatives(ds, power, P, rho, shares)[0])
 
     x1n, x2en = integrators.step(kin, acc, x1, x2e, dt, structure.integrator)
     xn = ca.vertcat(x1n, x2en[:n2])
     drift = equations.fn("length_error")(x1n, p)
     if plant.cables == "inelastic":
         xn = equations.projection_function()(xn, p)
-    return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0, d_dot0, d], [xn, drift, x2en[n2:]],
-                       [*_PLANT_INPUTS, "dt", "x2dot0", "d_dot0", "d"], ["x_next", "drift", "d_next"])
+    return ca.Function(name, [x, u, u_prev, air, p0, a, rho, dt, x2dot0, d_dot0, d, *ev], [xn, drift, x2en[n2:]],
+                       [*_PLANT_INPUTS, "dt", "x2dot0", "d_dot0", "d", *ev_name], ["x_next", "drift", "d_next"])
 
 
-def drive_plant_step(first_f, rest_f, x, u, u_prev, air, p, a, rho, dt, d):
+def drive_plant_step(first_f, rest_f, x, u, u_prev, air, p, a, rho, dt, d, *ev):
     """plant_step of the plant with the rotor speed as a state: ``(x_next, d_next, drift,
-    first, drive)``, first as plant_step's, drive the drive train's outputs (DRIVE_OUT)."""
-    *first, d_dot0, drive = first_f(x, u, u_prev, air, p, a, rho, d)
-    xn, drift, dn = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0], d_dot0, d)
+    first, drive)``, first as plant_step's, drive the drive train's outputs (DRIVE_OUT);
+    ev: the events' input of a structure with events."""
+    *first, d_dot0, drive = first_f(x, u, u_prev, air, p, a, rho, d, *ev)
+    xn, drift, dn = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0], d_dot0, d, *ev)
     return xn, dn, drift, tuple(first), drive
 
 
@@ -445,11 +467,12 @@ def plant_rest(structure: Structure, name: str = "plant_rest") -> ca.Function:
     cable's length error before the projection. The dynamic plant: :func:`_dynamic_rest`."""
     plant = structure.plant
     if plant.dynamic:
-        return _dynamic_rest(plant, structure.integrator, name)
+        return _dynamic_rest(structure, name)
     if plant.drive:
         return _drive_rest(structure, name)
     f = system.functions(plant)
-    x, u, u_prev, air, p, a, rho = _plant_symbols()
+    x, u, u_prev, air, p0, a, rho = _plant_symbols()
+    ev, ev_name, p, _ = _events(structure, p0)
     dt = ca.SX.sym("dt")
     x2dot0 = ca.SX.sym("x2dot0", signals.NX - signals.NX1)
     rotor = _rotor(f, structure.plant_flapping, u, u_prev, a, rho, air)
@@ -469,20 +492,21 @@ def plant_rest(structure: Structure, name: str = "plant_rest") -> ca.Function:
     drift = equations.fn("length_error")(x1n, p)  # what the projection removes (Eqs. 12, 19)
     if plant.cables == "inelastic":
         xn = equations.projection_function()(xn, p)
-    return ca.Function(name, [x, u, u_prev, air, p, a, rho, dt, x2dot0], [xn, drift],
-                       [*_PLANT_INPUTS, "dt", "x2dot0"], ["x_next", "drift"])
+    return ca.Function(name, [x, u, u_prev, air, p0, a, rho, dt, x2dot0, *ev], [xn, drift],
+                       [*_PLANT_INPUTS, "dt", "x2dot0", *ev_name], ["x_next", "drift"])
 
 
-def plant_step(first_f, rest_f, dynamic: bool, x, u, u_prev, air, p, a, rho, dt, r):
+def plant_step(first_f, rest_f, dynamic: bool, x, u, u_prev, air, p, a, rho, dt, r, *ev):
     """The plant's step from its two parts (plant_first_stage, plant_rest): ``(x_next, r_next,
     drift, (x2', T, flapping, load aerodynamic force, cable-length error, rotor powers))`` of the
-    first stage; the quasi-steady plant carries the rotor states r as they are."""
+    first stage; the quasi-steady plant carries the rotor states r as they are. ev: the
+    events' input of a structure with events (twinlift.flight.events)."""
     if dynamic:
-        *first, r_dot0 = first_f(x, u, u_prev, air, p, a, rho, r)
-        xn, drift, rn = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0], r_dot0, r)
+        *first, r_dot0 = first_f(x, u, u_prev, air, p, a, rho, r, *ev)
+        xn, drift, rn = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0], r_dot0, r, *ev)
         return xn, rn, drift, tuple(first)
-    first = first_f(x, u, u_prev, air, p, a, rho)
-    xn, drift = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0])
+    first = first_f(x, u, u_prev, air, p, a, rho, *ev)
+    xn, drift = rest_f(x, u, u_prev, air, p, a, rho, dt, first[0], *ev)
     return xn, r, drift, tuple(first)
 
 
@@ -536,12 +560,13 @@ def _join(law_f, first_f, rest_f, name: str, h_sizes=None, dynamic: bool = False
         u, nxt = timing.line(u, cv["control_line"], hold[0], hold[1:], structure.control_line, signals.NU)
         lines_next.insert(0, ("control_line", nxt))
     d, drive_out = sv["drive"], ca.MX.zeros(len(signals.DRIVE_OUT))
+    ev = (sym["events"],) if "events" in extra else ()   # the events' input (twinlift.flight.events)
     if drive:
         xn, d, drift, (_, T, flap, f_load, len_err, power), drive_out = drive_plant_step(
-            first_f, rest_f, x, u, u_prev, ai["plant"], p, a, rho, dt, d)
+            first_f, rest_f, x, u, u_prev, ai["plant"], p, a, rho, dt, d, *ev)
     else:
         xn, r, drift, (_, T, flap, f_load, len_err, power) = plant_step(first_f, rest_f, dynamic, x, u, u_prev,
-                                                                      ai["plant"], p, a, rho, dt, r)
+                                                                      ai["plant"], p, a, rho, dt, r, *ev)
     yc = signals.COMMAND.unpack(cmd)["yc"]
     s_next = ca.vertcat(xn, u, xi + dt * (yc - y), r, d, *([cs_next] if own else []), *(v_ for _, v_ in lines_next))
     out = ca.vertcat(u, u_in, u_out, dd, T, flap, y, ydot, v, fstar, f_load, len_err, sat,
@@ -706,13 +731,15 @@ class Stepper:
                                  ["s0", "cmds", "airs", *(_ARG.get(n, n) for n in self.extra), "constants"],
                                  ["s", "out"])
 
-    def run_steps(self, s0, cmds, airs, constants, sensors=None, hold=None, sensor_hold=None):
+    def run_steps(self, s0, cmds, airs, constants, sensors=None, hold=None, sensor_hold=None, events=None):
         """Step-by-step path: (states after each step (NS x K), outputs (NOUT x K)).
         constants: the run constants (:func:`pack_constants`: RUN_CONSTANTS packed, or by name);
         sensors: the measurement errors (48 x K) of a structure with sensors; hold,
         sensor_hold: the delay lines' per-step inputs (twinlift.control.timing.Timing.inputs;
-        default: a sample every step, no delay)."""
-        ex = self._extras(cmds.shape[1], sensors=sensors, hold=hold, sensor_hold=sensor_hold)
+        default: a sample every step, no delay); events: the events' input (N x K,
+        twinlift.flight.events.Schedule.inputs; default: all engines running, all cables
+        intact)."""
+        ex = self._extras(cmds.shape[1], sensors=sensors, hold=hold, sensor_hold=sensor_hold, events=events)
         const = self.run_constants.unpack(pack_constants(constants, self.run_constants))
         args = [const[n] for n in self.run_constants.block_names]
         K = cmds.shape[1]
@@ -734,7 +761,9 @@ class Stepper:
             v = given.pop(_ARG.get(n, n))
             if v is None:
                 v = np.zeros((m, K))
-                if n != "sensor":  # a sample every step, no delay
+                if n == "events":  # as built: every engine running, every cable intact
+                    v[:] = 1.0
+                elif n != "sensor":  # a sample every step, no delay
                     v[0] = 1.0
                     if n == "hold":
                         v[1] = 1.0
@@ -744,7 +773,7 @@ class Stepper:
                 raise ValueError(f"{n} given to a step without it ({self.structure.name()})")
         return out
 
-    def run_fused(self, s0, cmds, airs, constants, sensors=None, hold=None, sensor_hold=None):
+    def run_fused(self, s0, cmds, airs, constants, sensors=None, hold=None, sensor_hold=None, events=None):
         """Fused path: whole chunks in one compiled call (the last chunk padded). constants:
         as for :meth:`run_steps`.
 
@@ -756,7 +785,7 @@ class Stepper:
         K = cmds.shape[1]
         S = np.empty((self.carried.size, K))
         OUT = np.empty((NOUT, K))
-        ex = self._extras(K, sensors=sensors, hold=hold, sensor_hold=sensor_hold)
+        ex = self._extras(K, sensors=sensors, hold=hold, sensor_hold=sensor_hold, events=events)
         s_in, cmd_in, air_in, *ex_in, const_in = b.ins
         s_out, o_out = b.outs
         s_in[:, 0] = s0

@@ -49,17 +49,21 @@ DRIVE_COLS = list(G["drive"])
 #: the measured state (mission.sensors: what the law saw, twinlift.control.sensors), after
 #: the others, only when the mission has sensors: ``measured_`` + each STATE name
 MEASURED_COLS = list(G["measured"])
+#: the events' state (mission.events; twinlift.flight.events), last, only when the mission
+#: has events: engines out per helicopter (0, 1, 2), each cable intact (1) or broken (0)
+EVENT_COLS = list(G["events"])
 #: the air point that stands for each body in the wind columns
 WIND_POINTS = ("fus_1", "fus_2", "bar", "load")
 
 
-@functools.lru_cache(maxsize=4)
-def columns(drive: bool = False, measured: bool = False) -> tuple:
+@functools.lru_cache(maxsize=8)
+def columns(drive: bool = False, measured: bool = False, events: bool = False) -> tuple:
     """The series' column names, in order (timeseries.csv's header): the groups of
     signals.SERIES_GROUPS in order; drive: the plant has the rotor speed as a state
-    (structure.Plant.drive), whose DRIVE_COLS come next; measured: the mission has sensors
-    (structure.Structure.sensors), MEASURED_COLS last."""
-    have = {"drive": drive, "measured": measured}
+    (structure.Plant.drive), whose DRIVE_COLS come in their place; measured: the mission has
+    sensors (structure.Structure.sensors), MEASURED_COLS; events: the mission has events
+    (structure.Structure.events), EVENT_COLS last."""
+    have = {"drive": drive, "measured": measured, "events": events}
     return tuple(c for g, cols in G.items() if have.get(g, True) for c in cols)
 
 
@@ -72,10 +76,10 @@ def _is_rate(name: str) -> bool:
     return name[:1] in "pqr" and name[1:].isdigit()
 
 
-@functools.lru_cache(maxsize=4)
-def column_units(drive: bool = False, measured: bool = False) -> dict:
-    """{column: unit} of the series of columns(drive, measured) (also the Parquet column
-    metadata); a measured_ column has its state's unit."""
+@functools.lru_cache(maxsize=8)
+def column_units(drive: bool = False, measured: bool = False, events: bool = False) -> dict:
+    """{column: unit} of the series of columns(drive, measured, events) (also the Parquet
+    column metadata); a measured_ column has its state's unit."""
     u = {"t": "s"}
     for n in STATE_COLS:
         u[n] = "deg" if _is_angle(n) else "deg/s" if _is_rate(n) else "ft/s" if n.startswith(("xd", "yd", "zd")) \
@@ -107,20 +111,24 @@ def column_units(drive: bool = False, measured: bool = False) -> dict:
         u.update({"omega_mr_1": "rad/s", "omega_mr_2": "rad/s", "P_avail_1": "hp", "P_avail_2": "hp"})
     if measured:
         u.update({m: u[n] for m, n in zip(MEASURED_COLS, STATE_COLS)})
+    if events:
+        u.update({n: "engines (0, 1, 2)" if n.startswith("engines_out") else "1 intact / 0 broken"
+                  for n in EVENT_COLS})
     return u
 
 
 def units_of(names) -> dict:
     """column_units of a series with these column names."""
     names = set(names)
-    return column_units(DRIVE_COLS[0] in names, MEASURED_COLS[0] in names)
+    return column_units(DRIVE_COLS[0] in names, MEASURED_COLS[0] in names, EVENT_COLS[0] in names)
 
 
-def expand_columns(items, drive: bool = False, measured: bool = False, where: str = "output.columns") -> tuple:
+def expand_columns(items, drive: bool = False, measured: bool = False, where: str = "output.columns",
+                   events: bool = False) -> tuple:
     """The series' column names that `output.columns` items (group names of
     signals.SERIES_GROUPS or column names) select, in the series' order, ``t`` first;
     ValueError (one line, naming where) for a group or column this series does not have."""
-    have = columns(drive, measured)
+    have = columns(drive, measured, events)
     want = {"t"}
     for item in items:
         cols = signals.SERIES_GROUPS.get(item, (item,) if item in signals.SERIES_COLUMNS else None)
@@ -128,8 +136,9 @@ def expand_columns(items, drive: bool = False, measured: bool = False, where: st
             raise ValueError(f"{where}: unknown column or group {item!r}")
         missing = [c for c in cols if c not in have]
         if missing:
-            why = ("the series has it only with system.engines" if item in signals.SERIES_GROUPS["drive"]
-                   or item == "drive" else "the series has it only with mission.sensors")
+            need = {"drive": "system.engines", "measured": "mission.sensors", "events": "mission.events"}
+            group = next(g for g in signals.SERIES_OPTIONAL if item == g or item in signals.SERIES_GROUPS[g])
+            why = f"the series has it only with {need[group]}"
             raise ValueError(f"{where}: {item!r}: {why}")
         want.update(cols)
     return tuple(c for c in have if c in want)
@@ -163,7 +172,7 @@ class Selection:
         with these columns at time step dt (s)."""
         names = set(all_names)
         names = None if output.columns is None else expand_columns(
-            output.columns, DRIVE_COLS[0] in names, MEASURED_COLS[0] in names)
+            output.columns, DRIVE_COLS[0] in names, MEASURED_COLS[0] in names, events=EVENT_COLS[0] in names)
         stride = 1 if output.rate_hz is None else int(round(1.0 / (output.rate_hz * dt)))
         return cls(all_names, names, stride, output.precision)
 
@@ -216,11 +225,12 @@ def _angle_rows() -> np.ndarray:
     return np.array([_is_angle(n) or _is_rate(n) for n in STATE_COLS])
 
 
-def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False, measured=None) -> np.ndarray:
+def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False, measured=None, events=None) -> np.ndarray:
     """The series' rows (K x ncols) of a chunk: times, states at each step's start, the
     step outputs (split), commands, the plant's air input (AIR.size x K); drive: with the
     drive train's columns (columns(drive)); measured: the state the law saw (48 x K,
-    internal units), with MEASURED_COLS (columns(drive, True))."""
+    internal units), with MEASURED_COLS (columns(drive, True)); events: the events' input of
+    the steps (signals.EVENT_INPUTS x K), with EVENT_COLS (columns(drive, measured, True))."""
     x = X[:signals.NX].copy()
     x[_angle_rows()] *= RAD2DEG
     ang = list(signals.OUTPUT_ANGLES)
@@ -241,8 +251,11 @@ def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False, measured=None) -> 
         xm = np.array(measured, float)
         xm[_angle_rows()] *= RAD2DEG
         cols.append(xm)
+    if events is not None:
+        from ..flight.events import Schedule  # the columns of the input
+        cols.append(Schedule.columns(events))
     M = np.vstack(cols)
-    n = len(columns(drive, measured is not None))
+    n = len(columns(drive, measured is not None, events is not None))
     assert M.shape[0] == n, (M.shape, n)
     return M.T
 
@@ -526,5 +539,5 @@ def read_series(folder):
         df = pd.read_csv(csv_path)
     else:
         raise FileNotFoundError(f"{folder}: no timeseries.parquet or timeseries.csv")
-    df.attrs["units"] = {k: v for k, v in column_units(True, True).items() if k in df.columns}
+    df.attrs["units"] = {k: v for k, v in column_units(True, True, True).items() if k in df.columns}
     return df

@@ -57,9 +57,13 @@ def inertia(P) -> object:
     return P["drive_inertia_factor"] * P["mr_blades"] * (i_beta + 2.0 * P["mr_hinge_offset"] * P["mr_s_beta"])
 
 
-def power_available(P, rho):
-    """Eq. (2): the shaft power the engines can give through the transmission (hp)."""
+def power_available(P, rho, share=None):
+    """Eq. (2): the shaft power the engines can give through the transmission (hp).
+    share: the fraction of the engines running (mission.events' engine_failure:
+    twinlift.flight.events; None: all of them), which scales the engines' power."""
     engines = P["eng_count"] * P["eng_power_sl_hp"] * (rho / P["eng_rho_sl"]) ** P["eng_lapse_exponent"]
+    if share is not None:
+        engines = share * engines
     return ca.fmin(engines, P["drive_transmission_hp"])
 
 
@@ -83,11 +87,12 @@ def engine_power(d, p_rotor, P, rho):
     return _power(P, load, d[1], power_available(P, rho))
 
 
-def derivatives(d, p_rotor, P, rho):
+def derivatives(d, p_rotor, P, rho, share=None):
     """(d', omega, P_avail) of one helicopter's drive states d = (omega_mr, P_lag, gov_int)
-    for the rotors' shaft power p_rotor (ft lb/s), Eqs. (1)-(5)."""
+    for the rotors' shaft power p_rotor (ft lb/s), Eqs. (1)-(5); share: the fraction of its
+    engines running (power_available)."""
     omega, p_lag, g = d[0], d[1], d[2]
-    p_avail = power_available(P, rho)
+    p_avail = power_available(P, rho, share)
     load = P["gov_load_feedforward"] * (p_rotor / HP + P["drive_accessory_hp"])
     p_eng = _power(P, load, p_lag, p_avail)
     omega_dot = (HP * (p_eng - P["drive_accessory_hp"]) - p_rotor) / (inertia(P) * omega)
@@ -106,12 +111,14 @@ def omega_of(d) -> list:
     return [d[N * n] for n in range(2)]
 
 
-def system_derivatives(d, power, P, rho):
+def system_derivatives(d, power, P, rho, shares=None):
     """(d' (2 N), out (4): omega_mr_1, omega_mr_2, P_avail_1, P_avail_2) of both helicopters;
-    power: the step's rotor powers (P_mr_1, P_tr_1, P_mr_2, P_tr_2; ft lb/s)."""
+    power: the step's rotor powers (P_mr_1, P_tr_1, P_mr_2, P_tr_2; ft lb/s); shares: None
+    or each helicopter's fraction of its engines running (twinlift.flight.events)."""
     dd, om, pa = [], [], []
     for n in range(2):
-        dn, o, p = derivatives(d[N * n:N * (n + 1)], power[2 * n] + power[2 * n + 1], P, rho)
+        dn, o, p = derivatives(d[N * n:N * (n + 1)], power[2 * n] + power[2 * n + 1], P, rho,
+                               None if shares is None else shares[n])
         dd.append(dn)
         om.append(o)
         pa.append(p)

@@ -24,6 +24,7 @@ Each field's name is the mission file's key and its values are the vocabulary's
     Structure.sensors            mission.sensors (given or not)
     Structure.controller         mission.controller (None: the paper's law, kind paper; else a
                                  twinlift.control.interface.Controller, keyed by its law)
+    Structure.events             mission.events (given or not: the step's event input)
 
 ``twinlift.Mission.structure`` is a mission's. A new choice is one field: on :class:`Plant`
 if the plant's system functions depend on it (rotor-speed states, say), on
@@ -159,6 +160,10 @@ class Structure:
     control_line: object = None
     #: the measurement's delay line (mission.sensors.delay_s): 0 (none) or its length in steps
     sensor_line: int = 0
+    #: the step takes the events' per-step input (mission.events given: signals.EVENT_INPUTS,
+    #: engine and cable factors; twinlift.flight.events): the events' kinds and times are
+    #: numbers, never part of the step; left out of name() and key() when False
+    events: bool = False
 
     def __post_init__(self):
         if not isinstance(self.plant, Plant):
@@ -180,13 +185,14 @@ class Structure:
         name = name if self.controller is None else f"{name}_{self.controller.ident()}"
         name = f"{name}_sensed" if self.sensors else name
         name = name if self.control_line is None else f"{name}_held{self.control_line}"
-        return name if not self.sensor_line else f"{name}_sdelay{self.sensor_line}"
+        name = name if not self.sensor_line else f"{name}_sdelay{self.sensor_line}"
+        return f"{name}_events" if self.events else name
 
     def key(self) -> str:
         """The compile cache's key of the step: the plant's key, then every other field
         (``;integrator=paper;plant_flapping=lagged;...``)."""
         rest = [f"{f.name}={getattr(self, f.name)}" for f in dataclasses.fields(self)
-                if f.name not in ("plant", "controller", "sensors", "control_line", "sensor_line")]
+                if f.name not in ("plant", "controller", "sensors", "control_line", "sensor_line", "events")]
         if self.controller is not None:
             rest.append(f"controller={self.controller.key()}")
         if self.sensors:
@@ -195,6 +201,8 @@ class Structure:
             rest.append(f"control_line={self.control_line}")
         if self.sensor_line:
             rest.append(f"sensor_line={self.sensor_line}")
+        if self.events:
+            rest.append("events=True")
         return ";".join([self.plant.key(), *rest])
 
     def replace(self, **changes) -> "Structure":
