@@ -7,6 +7,7 @@
     run.summary                         # what summary.json holds (scorecard, provenance)
     print(run.text())                   # the scorecard as the command line prints it
     figs = run.figures()                # {name: matplotlib Figure}, the paper's Figs. 5-12
+                                        # (and rotor_speed_power with system.engines)
     run.save("results/x")               # timeseries.csv/.parquet, trim.json, summary.json, figures
 
 Files written by save() (and by twinlift-sim), into a folder written as a transaction
@@ -111,10 +112,16 @@ class Run:
 
     # ------------------------------------------------------------ figures and files
     def figures(self) -> dict:
-        """{name: matplotlib Figure}: the paper's Figs. 5-12 (an incomplete run says so)."""
+        """{name: matplotlib Figure}: the paper's Figs. 5-12, and with system.engines rotor_speed_power
+        (plots.drive_figure, the events marked); an incomplete run says so."""
         cols = self.flight.columns
         series = {c: self.flight.data[:, k] for k, c in enumerate(cols)}
-        return plots.paper_figures(series, title=Path(self.mission.source).stem, stopped=self.stopped_text())
+        title = Path(self.mission.source).stem
+        figs = plots.paper_figures(series, title=title, stopped=self.stopped_text())
+        if "omega_mr_1" in series:  # system.engines: the rotor speeds and power, the events marked
+            figs[plots.DRIVE_FIGURE] = plots.drive_figure(series, self.summary.get("events", ()), title,
+                                                          self.stopped_text())
+        return figs
 
     def selection(self) -> "results.Selection":
         """What of the series the files hold: the mission's output.columns, .rate_hz and

@@ -110,6 +110,45 @@ def paper_figures(series, title: str = "", stopped: str | None = None, names=Non
     return out
 
 
+#: the drive train's figure (system.engines: the series has omega_mr_n), beside the paper's
+DRIVE_FIGURE = "rotor_speed_power"
+
+
+def drive_figure(series, events=(), title: str = "", stopped: str | None = None):
+    """The rotor speeds and the power of each helicopter (a matplotlib Figure): main-rotor
+    speed omega_mr_n (rad/s) above, the rotors' shaft power P_mr_n + P_tr_n and the power
+    available P_avail_n (hp) below; each event of summary.json's events (dicts with kind,
+    time_s) marked by a dotted line and its kind. series: a mapping of the series' columns."""
+    from matplotlib.figure import Figure
+
+    t = series["t"]
+    f = Figure(figsize=(7.0, 5.4))
+    ax1, ax2 = f.subplots(2, 1, sharex=True)
+    for n, style, color in ((1, "-", "C0"), (2, "--", "C1")):
+        ax1.plot(*envelope(t, series[f"omega_mr_{n}"]), style, color=color, lw=1.4, label=f"helicopter {n}")
+        ax2.plot(*envelope(t, series[f"P_mr_{n}"] + series[f"P_tr_{n}"]), style, color=color, lw=1.4,
+                 label=f"rotor power {n}")
+        ax2.plot(*envelope(t, series[f"P_avail_{n}"]), style, color=color, lw=0.9, alpha=0.6,
+                 label=f"available {n}")
+    late = float(t[0]) + 0.6 * (float(t[-1]) - float(t[0]))
+    for e in events:
+        te = float(e["time_s"])
+        for ax in (ax1, ax2):
+            ax.axvline(te, color="#b00020", ls=":", lw=1.2)
+        ax1.annotate(str(e["kind"]), (te, 1.0), xycoords=("data", "axes fraction"), xytext=(-3 if te > late else 3, -12),
+                     textcoords="offset points", fontsize=8, color="#b00020", ha="right" if te > late else "left")
+    ax1.set_ylabel("main-rotor speed (rad/s)")
+    ax2.set_ylabel("shaft power (hp)")
+    ax2.set_xlabel("time (s)")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+    note = f" [INCOMPLETE: {stopped}]" if stopped else ""
+    ax1.set_title(f"rotor speeds and power{' - ' + title if title else ''}{note}", fontsize=9 if note else 10)
+    f.subplots_adjust(left=0.12, right=0.97, bottom=0.09, top=0.94, hspace=0.08)
+    return f
+
+
 def save(figures: dict, folder, fmt: str = "png", dpi: int = 110) -> list[str]:
     """Write each Figure as <folder>/<name>.<fmt>; returns the file names."""
     from ..errors import OutputError

@@ -471,6 +471,7 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
                           f"got {type(stopped).__name__}")
     if stopped:
         stopped = {k: stopped.get(k) for k in ("cause", "kind", "time_s", "last_good_time_s")}
+    events = _events(summary)
     prov = summary.get("provenance") or {}
     src = prov.get("mission_file") or (summary.get("mission") or {}).get("source") or ""
     if title is None:
@@ -484,6 +485,7 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
         "twinlift": prov.get("twinlift"),
         "complete": bool(summary.get("complete", True)),
         "stopped": stopped,
+        "events": events,
         "steps": summary.get("steps", len(series)),
         "flown_s": summary.get("flown_s"),
         "end_time_s": end_planned,
@@ -503,6 +505,24 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
         "arrays": {k: encode(v) for k, v in arrays.items()},
     }
     return data
+
+
+def _events(summary: dict) -> list:
+    """The page's events of summary.json's ``events`` (a list of {kind, time_s, ...}, by time:
+    twinlift.flight.events): kind, time_s and a label in words ("engine_failure, helicopter 1
+    engine 1"); a summary without the key (older runs) has none."""
+    raw = summary.get("events") or []
+    if not isinstance(raw, list) or not all(isinstance(e, dict) and isinstance(e.get("kind"), str) and
+                                            isinstance(e.get("time_s"), (int, float)) for e in raw):
+        raise ConfigError("summary.json: events: expected a list of objects with kind (text) and time_s (s)")
+    out = []
+    for e in raw:
+        what = [f"{k} {e[k]}" for k in ("helicopter", "engine") if k in e]
+        if e.get("cables"):
+            what.append(f"cable{'s' if len(e['cables']) > 1 else ''} {' and '.join(map(str, e['cables']))}")
+        out.append({"kind": e["kind"], "time_s": float(e["time_s"]),
+                    "label": e["kind"] + (f", {' '.join(what)}" if what else "")})
+    return out
 
 
 def from_folder(folder) -> dict:
