@@ -51,6 +51,36 @@ CASES = [
      "got 't700'"),
     ("rotor-speed-fraction", "mission:\n  failure: {min_rotor_speed_fraction: 1.5}\n", [],
      f"{F}: mission.failure.min_rotor_speed_fraction: expected a number < 1, got 1.5"),
+    # ---- mission.events (issue 31)
+    ("event-kind", "mission:\n  events: [{kind: engine_fire, time_s: 4}]\n", [],
+     f"{F}: mission.events[0].kind: expected one of 'engine_failure', 'cable_break' or 'release', got 'engine_fire'"),
+    ("event-helicopter-3", "system: {engines: {model: t700}}\n"
+     "mission:\n  events: [{kind: engine_failure, time_s: 4, helicopter: 3, engine: 1}]\n", [],
+     f"{F}: mission.events[0].helicopter: expected 1 or 2, got 3"),
+    ("event-no-engine", "system: {engines: {model: t700}}\n"
+     "mission:\n  events: [{kind: engine_failure, time_s: 4, helicopter: 1}]\n", [],
+     f"{F}: mission.events[0].engine: expected 1 or 2 (which engine the engine_failure is of), got nothing"),
+    ("event-past-the-end", "system: {engines: {model: t700}}\n"
+     "mission:\n  end_time_s: 10\n  events: [{kind: engine_failure, time_s: 40, helicopter: 1, engine: 1}]\n", [],
+     f"{F}: mission.events[0].time_s: expected a time before mission.end_time_s = 10 s, got 40"),
+    ("event-without-engines", "mission:\n  events: [{kind: engine_failure, time_s: 4, helicopter: 1, engine: 1}]\n",
+     [], f"{F}: mission.events[0].kind: expected system.engines.model: t700 for an engine_failure (the rotor speed "
+         "a state: docs/engines.md), got system.engines.model: none"),
+    ("event-break-inelastic", "mission:\n  events: [{kind: cable_break, time_s: 4, cable: 1}]\n", [],
+     f"{F}: mission.events[0].kind: expected system.cables: elastic for a cable_break (the inelastic model's "
+     "cables are constraints that cannot go slack or break), got system.cables: inelastic"),
+    ("event-cable-5", "system: {cables: elastic}\nmission:\n  events: [{kind: cable_break, time_s: 4, cable: 5}]\n",
+     [], f"{F}: mission.events[0].cable: expected 1, 2, 3 or 4, got 5"),
+    ("event-release-cable", "system: {cables: elastic}\nmission:\n  events: [{kind: release, time_s: 4, cable: 1}]\n",
+     [], f"{F}: mission.events[0].cable: expected no cable with kind: release (it cuts cables 3 and 4, the load "
+         "cables), got 1"),
+    ("event-twice", "system: {cables: elastic}\n"
+     "mission:\n  events: [{kind: release, time_s: 4}, {kind: cable_break, time_s: 5, cable: 3}]\n", [],
+     f"{F}: mission.events[1]: expected each engine to fail and each cable to break once, got cable_3 again "
+     "(events[0] has it)"),
+    ("event-key", "system: {cables: elastic}\nmission:\n  events: [{kind: release, tme_s: 4}]\n", [],
+     f"{F}: mission.events[0].tme_s: unknown key (did you mean 'time_s'?); valid keys here: kind, time_s, "
+     "helicopter, engine, cable"),
     ("rotor-model", "system:\n  rotor_model: dynamical\n", [],
      f"{F}: system.rotor_model: expected one of 'quasi_steady' or 'dynamic', got 'dynamical'"),
     ("flapping-of-the-dynamic-rotor", "system:\n  rotor_model: dynamic\n", ["mission.plant_flapping=physical"],
