@@ -205,3 +205,16 @@ def test_merge():
     for bad in ([{"kind": "x"}], [{"time_s": 1.0}], [{"kind": "x", "time_s": math.nan}], ["x"]):
         with pytest.raises(ConfigError, match="events: expected dicts with kind"):
             events.merge(bad)
+
+
+def test_replay_page_data_has_the_events(engine_runs):
+    """The replay's data (twinlift.io.view.build) carries summary.json's events with a label
+    the page shows (the page itself: docs/view.md, checked by hand in Chromium)."""
+    from twinlift.io import view
+    _, run = engine_runs
+    data = view.build(run.series, run.summary, cfg=run.mission.config)
+    assert data["events"] == [{"kind": "engine_failure", "time_s": 1.0, "label": "engine_failure, helicopter 1 engine 2"}]
+    bad = dict(run.summary, events=[{"kind": "x"}])
+    with pytest.raises(ConfigError, match="summary.json: events: expected a list"):
+        view.build(run.series, bad, cfg=run.mission.config)
+    assert "events: engine_failure at t = 1.000 s" in run.text()

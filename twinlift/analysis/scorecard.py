@@ -626,6 +626,8 @@ def text(card: dict) -> str:
             lines.append(f"  {tag[v['status']]:11s} {k:28s} {val:>14s}  limit {v['limit']} ({v['reason']})")
     if card.get("paper_claims"):
         lines.append(verdict(card))
+    if card.get("events"):   # summary.json events (mission.events and any a run detects), by time
+        lines.append("  events: " + "; ".join(f"{e['kind']} at t = {float(e['time_s']):.3f} s" for e in card["events"]))
     if card.get("stopped"):
         lines.append(f"  stopped: {card['stopped']['cause']} at t = {card['stopped']['time_s']:.3f} s")
     return "\n".join(lines)

@@ -12,7 +12,9 @@ failure.max_attitude_deg [attitude]; a helicopter speed beyond failure.max_airsp
 error beyond failure.max_heading_error_deg [heading]; rotor power beyond
 failure.max_power_hp [power]; with system.engines, a main rotor below
 failure.min_rotor_speed_fraction of its nominal speed [rotor_speed]; controls saturated for longer than failure.max_saturation_s
-[saturation].
+[saturation]. With mission.events (twinlift.flight.events) a stop's cause names the events
+that acted before it ("...; it followed engine_failure (helicopter 1, engine 1) at 40.00
+s"), and a broken cable (its factor 0) is not a slack one.
 """
 
 from __future__ import annotations
@@ -230,9 +232,10 @@ class Monitor:
         if hit is not None and kind != FailureKind.SATURATION and since[hit] is not None:
             t0, which = since[hit]
             cause += f"; the controls had been saturated since t = {t0:.2f} s ({which} first)"
-        if hit is not None and self.setup.events is not None:  # what had happened (mission.events)
+        schedule = getattr(self.setup, "events", None)
+        if hit is not None and schedule is not None:  # what had happened (mission.events)
             from .events import describe
-            acted = [e for e in self.setup.events.record(int(round(t[hit] / self.setup.dt)) + 1)]
+            acted = schedule.record(int(round(t[hit] / self.setup.dt)) + 1)
             if acted:
                 cause += f"; it followed {', '.join(describe(e) for e in acted)}"
         return hit, cause, kind

@@ -692,8 +692,10 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     y = res[4]
     # the dynamic rotor's states are states of the step too; the quasi-steady plant carries r
     # unchanged (not a coordinate)
+    # with mission.events: linearized about the system as built (every engine running, every cable intact)
+    ev = (np.ones(len(signals.EVENT_INPUTS)),) if st.structure.events else ()
     xn, rn, _, (_, T, *_) = simulate.plant_step(first_f, rest_f, st.structure.plant.dynamic, x, u, u_prev, ai["plant"],
-                                                p, a, rho, dt, r)
+                                                p, a, rho, dt, r, *ev)
     yc = signals.COMMAND.unpack(op.cmd)["yc"]
     s_next = ca.vertcat(xn, u, xi + dt * (yc - y), rn, sv["drive"], *((res[10],) if nc else ()))  # no drive train: carried
     sa = ca.vertcat(s, cs)
