@@ -224,7 +224,7 @@ CASES = [
     ("set-unknown-key", "", ["mission.tim_step_s=0.01"],
      f"{F} (--set mission.tim_step_s=0.01): mission.tim_step_s: unknown key (did you mean 'time_step_s'?); "
      "valid keys here: end_time_s, time_step_s, integrator, plant_flapping, controller_rotor, controller, sensors, gains, "
-     "controller_model_parameters, segments, route, commands, heading, swing_damping, failure"),
+     "controller_model_parameters, segments, route, commands, heading, swing_damping, failure, events"),
     ("set-zero-step", "", ["mission.time_step_s=0"],
      f"{F} (--set mission.time_step_s=0): mission.time_step_s: expected a number > 0, got 0"),
     ("set-bridle", "", ["l3=40", "l4=40"],
