@@ -232,7 +232,8 @@ STEP_OUT = Layout([("u", NU), ("u_in", NU), ("u_out", NU), ("sas_delta_in", NU),
 #: the series' order: the words `output.columns` of a mission file may use beside single
 #: column names. "drive" is there only with engines (structure.Plant.drive), "measured"
 #: only with sensors (structure.Structure.sensors), "events" only with mission.events
-#: (structure.Structure.events); "t" is always written.
+#: (structure.Structure.events), "ground" only with system.ground (structure.Plant.ground);
+#: "t" is always written.
 SERIES_GROUPS = {
     "time": ("t",),
     "state": STATE,
@@ -252,8 +253,10 @@ SERIES_GROUPS = {
     "drive": DRIVE_OUT,
     "measured": tuple(f"measured_{n}" for n in STATE),
     "events": EVENT_COLUMNS,
+    "ground": ("contact_N", "load_bottom_ft", "phase"),
 }
-#: the groups a series has only with engines (drive), sensors (measured) or events (events)
-SERIES_OPTIONAL = ("drive", "measured", "events")
+#: the groups a series has only with engines (drive), sensors (measured), events (events)
+#: or the ground (system.ground: the load's contact force lb, its bottom's height ft, the phase)
+SERIES_OPTIONAL = ("drive", "measured", "events", "ground")
 #: every column a series can have
 SERIES_COLUMNS = tuple(c for cols in SERIES_GROUPS.values() for c in cols)

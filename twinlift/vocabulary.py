@@ -96,6 +96,7 @@ TABLES = {
     "uh60": "twinlift.aero:data/uh60.yaml",     # the UH-60A (twinlift.aero.uh60)
     "load": "twinlift.aero:data/load.yaml",     # the container (twinlift.aero.load)
     "bar": "twinlift.aero:data/bar.yaml",       # the spreader bar (twinlift.aero.bar)
+    "ground": "twinlift.aero:data/ground.yaml", # the load's ground contact (twinlift.model.contact)
     "parameters": "twinlift:data/parameters.yaml",  # the multibody parameters (twinlift.model.params)
     "sas": "twinlift:data/sas.yaml",            # the SAS gains, by section (twinlift.control.sas_gains)
 }

@@ -253,6 +253,9 @@ def summary(setup, flight, wall_seconds: float, trim_seconds: float) -> dict:
         if v is not None:
             card["checks"][key] = rule.entry(v)
     _disturbance_metrics(card["metrics"], s, setup)
+    if setup.structure.plant.ground:  # lift-off, touchdown, the snatch load (analysis.phases)
+        from . import phases
+        phases.add_to(card, setup, flight)
     if setup.warnings:
         card["warnings"] = list(setup.warnings)
     card["all_paper_claims_hold"] = all(v["status"] == HOLDS for v in card["paper_claims"].values()

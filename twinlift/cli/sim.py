@@ -83,7 +83,8 @@ def _run(args) -> int:
                 loading.join()  # before the CSV writer's fork
                 if "csv" in o.formats:
                     names = results.columns(mission.structure.plant.drive, mission.structure.sensors,
-                                             mission.structure.events)
+                                             mission.structure.events,
+                                             mission.structure.plant.ground)
                     writer = results.CsvWriter(out.path("timeseries.csv"), names=names,
                                                select=results.Selection.of(o, names, setup.dt))
                     sinks.append(writer)

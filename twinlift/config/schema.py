@@ -211,6 +211,27 @@ class EngineSystem(_Strict):
     model: Engines = "none"
 
 
+class Ground(_Strict):
+    """system.ground: a flat, level ground plane the load can rest on (twinlift.model.contact;
+    docs/mission.md "Ground contact"). height_ft: its height (ft, up; the paper's load hangs at
+    height 0); contact: ground.yaml's entries by name (stiffness, damping, friction, ...)."""
+
+    height_ft: Number = Field(0.0, ge=-1000.0, le=10000.0)
+    contact: dict[str, Number] = Field(default_factory=dict)
+
+    @field_validator("contact")
+    @classmethod
+    def _names(cls, v):
+        v = _check_names(v, [n for n in vocabulary.entry_names("ground") if n != "height"],
+                         "twinlift/aero/data/ground.yaml (but height: system.ground.height_ft)")
+        for k, val in v.items():
+            if k != "friction" and not val > 0:
+                raise At((k,), f"expected a positive number, got {show(val)}")
+            if k == "friction" and not 0 <= val <= 2:
+                raise At((k,), f"expected a Coulomb coefficient from 0 to 2, got {show(val)}")
+        return v
+
+
 class System(_Strict):
     cables: Cables = "inelastic"
     rotor_model: RotorModel = "quasi_steady"
@@ -220,6 +241,8 @@ class System(_Strict):
     aero: Aero = Field(default_factory=Aero)
     sas: Sas = Field(default_factory=Sas)
     limits_deg: Limits = Field(default_factory=Limits)
+    #: the ground (None: none, the paper's)
+    ground: Optional[Ground] = None
 
     @field_validator("parameters")
     @classmethod
@@ -259,6 +282,10 @@ class Trim(_Strict):
     #: "into_wind": the helicopters face the mean wind (atmosphere.wind.from_deg); None: the
     #: paper's (helicopters at heading 0, or along the track when flying)
     formation_heading_deg: Union[Number, Literal["into_wind"], None] = None
+    #: the load starts resting on the ground (system.ground) under the two helicopters in
+    #: hover, the bridle cables c3, c4 slack by cable_slack_ft (ft; elastic cables only)
+    load_on_ground: bool = False
+    cable_slack_ft: Number = Field(1.0, ge=0.0, le=20.0)
 
     @field_validator("load_position_ft", mode="before")
     @classmethod
@@ -837,6 +864,7 @@ class MissionFile(_Strict):
                 raise At(("mission", "events", k, "kind"), f"expected system.cables: elastic for a {e.kind} (the "
                          f"inelastic model's cables are constraints that cannot go slack or break), got "
                          f"system.cables: {self.system.cables}")
+        _ground_checks(self)
         self._output()
         for k, g in enumerate(self.atmosphere.gusts):
             if g.start_s > self.mission.end_time_s:
@@ -857,9 +885,9 @@ class MissionFile(_Strict):
             except ValueError as e:
                 raise At(("output", "rate_hz"), str(e)) from None
         have = {"drive": self.system.engines.model != "none", "measured": self.mission.sensors is not None,
-                "events": bool(self.mission.events)}
+                "events": bool(self.mission.events), "ground": self.system.ground is not None}
         why = {"drive": "with system.engines (model other than none)", "measured": "with mission.sensors",
-               "events": "with mission.events"}
+               "events": "with mission.events", "ground": "with system.ground"}
         for k, name in enumerate(o.columns or ()):
             for g in signals.SERIES_OPTIONAL:
                 if (name == g or name in signals.SERIES_GROUPS[g]) and not have[g]:
@@ -868,6 +896,34 @@ class MissionFile(_Strict):
 
 
 TOP_KEYS = tuple(MissionFile.model_fields)
+
+
+def _ground_checks(cfg: "MissionFile") -> None:
+    """trim.load_on_ground's needs (system.ground, elastic cables, the paper's law, still air
+    at rest) and a hanging load clear of the ground."""
+    t, s = cfg.trim, cfg.system
+    if t.load_on_ground:
+        if s.ground is None:
+            raise At(("trim", "load_on_ground"), "expected system.ground (the ground the load rests on, "
+                     "e.g. system: {ground: {height_ft: 0}}) with load_on_ground: true, got no system.ground")
+        if s.cables != "elastic":
+            raise At(("trim", "load_on_ground"), f"expected system.cables: elastic with load_on_ground: true "
+                     f"(slack cables need Eq. 29's T = max(0, ...)), got system.cables: {s.cables}")
+        if cfg.mission.controller.kind != "paper":
+            raise At(("trim", "load_on_ground"), f"expected mission.controller.kind: paper with load_on_ground: "
+                     f"true (only the paper's law has the ground phases, docs/mission.md), got {cfg.mission.controller.kind}")
+        if t.airspeed_kt != 0 or cfg.atmosphere.wind.speed_kt != 0:
+            raise At(("trim", "load_on_ground"), "expected still air at rest (trim.airspeed_kt: 0, no "
+                     "atmosphere.wind) with load_on_ground: true (the ground trim is a hover)")
+    elif t.cable_slack_ft != 1.0 and "cable_slack_ft" in t.model_fields_set:
+        raise At(("trim", "cable_slack_ft"), "expected trim.load_on_ground: true with cable_slack_ft (the slack "
+                 "of a load resting on the ground), got load_on_ground: false")
+    elif s.ground is not None:
+        bottom = s.ground.contact.get("bottom", tables.values(vocabulary.TABLES["ground"])["bottom"])
+        if -t.load_height_ft + bottom > -s.ground.height_ft:
+            raise At(("trim", "load_height_ft"), f"expected the hanging load's bottom ({bottom:g} ft below its "
+                     f"c.g.) above system.ground.height_ft = {s.ground.height_ft:g} ft, got a c.g. height of "
+                     f"{t.load_height_ft:g} ft (or trim.load_on_ground: true)")
 
 
 def merged_parameters(cfg: MissionFile) -> dict:

@@ -76,7 +76,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     drive = st.structure.plant.drive
     sensed = st.structure.sensors
     evented = setup.events is not None
-    ncols = len(results.columns(drive, sensed, evented))
+    grounded = st.structure.plant.ground
+    ncols = len(results.columns(drive, sensed, evented, grounded))
     data = np.empty((setup.n_steps + 1, ncols))  # preallocated: no copy at the end
     s = simulate.carried_state(st.structure, setup.trim.x, setup.trim.u, setup.plant_aero, setup.rho,
                                setup.air(np.zeros(1))[signals.AIR.slice("plant"), 0])
@@ -114,6 +115,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
             out["measured"] = setup.sensors.measured(X, steps, st.carried, delay)
         if evented:
             out["events"] = sens["events"]
+        if grounded:  # the contact's signals: the series' GROUND_COLS (twinlift.model.contact)
+            out["ground"] = ground_rows(X, setup.plant_aero)
         return S, out, X, airs, yc
 
     while done < setup.n_steps:
@@ -126,7 +129,8 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
             X, t, airs = X[:, :n], t[:n], airs[:, :n]
             out = {k: v[..., :n] for k, v in out.items()}
             yc = yc[:, :n]
-        block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive, out.get("measured"), out.get("events"))
+        block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive, out.get("measured"), out.get("events"),
+                             out.get("ground"))
         for sink in sinks:
             sink.write(block)
         data[rows:rows + block.shape[0]] = block
@@ -152,11 +156,22 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
         else:  # the last row: the state the run ended in (t_end, or the interruption)
             t = np.array([done * setup.dt])
             _, out, X, airs, yc = chunk(s, t, final=True)
-            block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive, out.get("measured"), out.get("events"))
+            block = results.rows(t, X, out, yc, setup.trim.u, m4, airs, drive, out.get("measured"), out.get("events"),
+                             out.get("ground"))
             for sink in sinks:
                 sink.write(block)
             data[rows:rows + 1] = block
             rows += 1
     return Flight(data=data[:rows], complete=failure is None and not interrupted, failure=failure,
                   interrupted=interrupted, wall_seconds=time.perf_counter() - t0, steps=done,
-                  final_state=s, columns=results.columns(drive, sensed, evented))
+                  final_state=s, columns=results.columns(drive, sensed, evented, grounded))
+
+
+def ground_rows(X, a) -> np.ndarray:
+    """The GROUND_COLS rows (3 x K) of states X (48+ x K, internal units): the contact's total
+    normal force (lb), the load's lowest corner above the ground (ft) and the phase code
+    (results.PHASES: 1 on_ground when a corner touches, else 0 airborne)."""
+    from ..model import contact
+    f = contact.function().map(X.shape[1])
+    _, _, N, n, h = (np.array(v) for v in f(X[:signals.NX], np.asarray(a, float)))
+    return np.vstack([N.ravel(), h.ravel(), (n.ravel() > 0).astype(float)])

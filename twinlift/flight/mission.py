@@ -30,7 +30,7 @@ from ..air import points as air_data
 from ..control import commands, routes, sas_gains
 from ..control.gains import control_vector, named_gains
 from ..errors import ConfigError, TrimError
-from ..model import equations, params as mb_params, system
+from ..model import contact, equations, params as mb_params, system
 from ..model.structure import Plant, Structure
 from . import simulate, trim as twin_trim
 from .fly import check_arguments, fly
@@ -162,7 +162,8 @@ class Mission:
         model options of system.aero.uh60 (its plant part, Plant.of), mission.integrator,
         mission.plant_flapping, mission.controller_rotor. The other data are run-time inputs."""
         s, m = self.config.system, self.config.mission
-        return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model, s.engines.model), integrator=m.integrator,
+        return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model, s.engines.model, s.ground is not None),
+                         integrator=m.integrator,
                          plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor,
                          controller=self.controller, sensors=m.sensors is not None, events=bool(m.events),
                          **self._lines())
@@ -206,7 +207,9 @@ class Mission:
     def aero(self) -> np.ndarray:
         """The plant's aerodynamic data vector (system.AERO)."""
         a = self.config.system.aero
-        return system.aero_vector(uh60.load_params(a.uh60), load.load_params(a.load), bar.bar_params(a.bar))
+        g = self.config.system.ground
+        ground = None if g is None else contact.ground_params({**g.contact, "height": g.height_ft})
+        return system.aero_vector(uh60.load_params(a.uh60), load.load_params(a.load), bar.bar_params(a.bar), ground)
 
     @property
     def rho(self) -> float:
@@ -242,7 +245,9 @@ class Mission:
             c = self.config
             x4, y4 = c.trim.load_position_ft
             try:
-                tr = twin_trim.trim(self.structure, self.parameters, self.rho,
+                tr = twin_trim.trim_on_ground(self.structure, self.parameters, self.rho, (x4, y4), c.trim.cable_slack_ft,
+                                              psi_bar=psi_bar, limits=self.limits, aero=self.aero) \
+                    if c.trim.load_on_ground else twin_trim.trim(self.structure, self.parameters, self.rho,
                                     load_position=(x4, y4, -c.trim.load_height_ft),
                                     psi_bar=psi_bar, limits=self.limits,
                                     aero=self.aero, wind=air_data.trim_wind(c),
@@ -286,6 +291,10 @@ class Mission:
                                    meanwhile=lambda: done.append(self.trim()))  # while the step compiles
         tr, trim_seconds = done[0], stepper.meanwhile_seconds
         y_trim = np.array(equations.fn("outputs")(tr.x[:signals.NX1])).ravel()
+        if structure.plant.ground:  # the law's vertical output on the ground (control.ground_phases)
+            from ..control import ground_phases
+            y_trim = np.array(ground_phases.outputs_function()(
+                tr.x[:signals.NX1], mb_params.vector(self.controller_parameters, c.system.cables))).ravel()
         a = self.aero
         setup = Setup(mission=self, structure=structure, trim=tr, stepper=stepper, gains=named_gains(c),
                       plant_parameters=mb_params.vector(self.parameters, c.system.cables),

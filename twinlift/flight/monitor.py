@@ -6,7 +6,8 @@ of CHECKS each, tried in that order): non-finite state or control [non_finite];
 cable-length residual above failure.max_length_error_ft (inelastic cables)
 [length_error]; D's smallest singular value below failure.min_singular_value (rank loss)
 [rank]; a cable tension at or below failure.min_tension_lb with elastic cables (the
-paper's models assume taut cables) [slack]; a helicopter roll or pitch beyond
+paper's models assume taut cables; with system.ground only c1 and c2: the bridle is slack
+while the load rests on the ground) [slack]; a helicopter roll or pitch beyond
 failure.max_attitude_deg [attitude]; a helicopter speed beyond failure.max_airspeed_kt
 [airspeed] (both outside the envelope the quasi-steady model is used in); a heading
 error beyond failure.max_heading_error_deg [heading]; rotor power beyond
@@ -120,6 +121,8 @@ def _slack(c: Chunk):
     if "events" in c.out:  # a broken cable (mission.events) carries nothing: not a slack one
         cut = c.out["events"][[signals.EVENT_INPUTS.index(f"cable_{k}") for k in (1, 2, 3, 4)]] == 0.0
         T = np.where(cut, np.inf, T)
+    if c.monitor.setup.structure.plant.ground:  # the bridle c3, c4 goes slack on the ground (system.ground)
+        T = T[:2]
     return T.min(axis=0) <= f.min_tension_lb, lambda k: (
         f"cable {int(np.argmin(T[:, k])) + 1} went slack: tension {T[:, k].min():.4g} lb at or below "
         f"failure.min_tension_lb = {f.min_tension_lb:g} lb (the elastic model assumes taut cables)")

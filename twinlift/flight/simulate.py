@@ -255,10 +255,15 @@ def design_terms(structure: Structure):
     structure's controller_rotor, outputs, and the plant's rotor model and options
     (:func:`control_law`)."""
     # the design model flies at the nominal rotor speed (engines "none") whatever the plant's
-    law_plant = dataclasses.replace(structure.plant, cables="inelastic", engines="none")
+    # and without the ground: on the ground the paper's law has its phases (control.ground_phases)
+    law_plant = dataclasses.replace(structure.plant, cables="inelastic", engines="none", ground=False)
     f = system.functions(law_plant)
+    ground = structure.plant.ground
 
     def terms(x, u_prev, air_c, pc, ac, rho, k):
+        if ground:
+            from ..control import ground_phases
+            p_out, pc = pc, ground_phases.design_parameters(x[:signals.NX1], pc)
         if structure.controller_rotor == "frozen":
             z = f["rotor_state"](x, u_prev, ac, rho, air_c)
             M, r0, S = f["affine"](x, z, pc, ac, rho, air_c)
@@ -269,6 +274,8 @@ def design_terms(structure: Structure):
         u_in, dd = sas.u_in(x, R[0], R[1], k["sas_trim"], k["u_trim"], L, k["sas_gains"], k["sas_authority"])
         r_tilde = r0 + ca.mtimes(S, u_in)
         y_out = None if structure.outputs == "paper" else feedback.hold_outputs(x[:signals.NX1], pc)
+        if ground:
+            y_out = ground_phases.outputs(x[:signals.NX1], p_out)
         y, ydot, D, fstar = feedback.feedback_terms(x, M, r_tilde, S, y_out)
         return {"u_in": u_in, "d_delta": dd, "y": y, "ydot": ydot, "D": D, "fstar": fstar}
     return terms

@@ -463,3 +463,65 @@ def limit_report(u, lo, hi, margin: float = 0.0) -> list:
             if not math.isfinite(val) or val <= lo[k] + margin or val >= hi[k] - margin:
                 hit.append(f"{name}{i + 1} = {val / DEG:.2f} deg (limits {lo[k] / DEG:g}, {hi[k] / DEG:g})")
     return hit
+
+
+def trim_on_ground(structure: Structure, mb: dict, rho: float, load_xy=(0.0, 0.0), slack_ft: float = 1.0,
+                   psi_bar=-math.pi / 4, guess=None, tol: float = 1e-9, limits=None, aero=None) -> TwinTrim:
+    """The trim of a load resting on the ground (trim.load_on_ground): the two helicopters in
+    hover above it, the bar hanging on c1, c2, the bridle cables c3, c4 slack by slack_ft.
+
+    The load is level at (x4, y4) = load_xy, yawed with the bar (psi4 = psi_bar), its c.g. at
+    z4 = -(h + d) + m4 g / (4 k) (the ground's height h, the bottom d below the c.g., its static
+    set on the four corners: twinlift.model.contact). The bar and the helicopters take Eq. 59's
+    configuration for the cables c1, c2 stretched by half the bar's weight each (T = m3 g / 2,
+    Eq. 29) and the bridle closed with l3 - slack_ft, l4 - slack_ft: point 5 then lies slack_ft
+    short of both cables' unstretched lengths. Solved as Eq. 59 (the helicopters' attitudes
+    and controls from their 12 accelerations); the residual over all 48 state derivatives
+    checks that the load rests (contact = weight) and the bar hangs at rest."""
+    plant = structure.plant
+    if plant.cables != "elastic" or not plant.ground:
+        raise ConfigError("trim.load_on_ground: expected system.cables: elastic and system.ground "
+                          f"(got cables {plant.cables}, ground {'on' if plant.ground else 'off'})")
+    _finite_params(mb, rho)
+    a = system.aero_vector() if aero is None else np.asarray(aero, float)
+    system.check_options(plant, a)
+    from ..model import contact
+    G = system.aero_tables(a)[3]
+    g = mb["g"]
+    z4 = -(G["height"] + G["bottom"]) + contact.static_set(mb["m4"], g, G)
+    geo = dict(mb)
+    for i in (1, 2):
+        geo[f"l{i}"] = mb[f"l{i}"] + mb["m3"] * g / 2 / mb[f"k{i}"]
+    for i in (3, 4):
+        geo[f"l{i}"] = mb[f"l{i}"] - slack_ft
+    try:
+        geometry.bridle_offsets(geo)
+    except ValueError as exc:
+        raise ConfigError(f"trim.cable_slack_ft: {slack_ft:g} ft leaves no bridle ({exc})") from None
+    G_fn, out = _equations(plant)
+    solver = ca.rootfinder("twin_trim_ground", "newton", G_fn,
+                           {"abstol": 1e-10, "max_iter": 60, "error_on_fail": False, "show_eval_warnings": False})
+    p = mb_params.vector(mb, plant.cables)
+    pg = mb_params.vector(geo, plant.cables)
+    pr = np.r_[p, pg, a, rho, float(load_xy[0]), float(load_xy[1]), z4, psi_bar]
+    y0 = default_guess() if guess is None else np.asarray(guess, float)
+    with np.errstate(all="ignore"):
+        y = np.array(solver(y0, pr)).ravel()
+        res = np.array(G_fn(y, pr)).ravel()
+        x, z, T = (np.array(v).ravel() for v in out(y, pr))
+    u = y[4:]
+    lo, hi = limits if limits is not None else uh60.control_limits(system.aero_tables(a)[0])
+    at_limits = limit_report(u, lo, hi, margin=1e-9)
+    if not (np.all(np.isfinite(y)) and np.all(np.isfinite(res))) or np.abs(res).max() > tol:
+        raise TrimError(f"the trim of the load on the ground did not converge: largest residual "
+                        f"{np.nanmax(np.abs(res)):.3g} (tolerance {tol:g})", dict(zip(EQ59_EQUATIONS, res.tolist())),
+                        _controls_deg(u), at_limits, _hints(at_limits, mb))
+    if not (T[0] > 0 and T[1] > 0 and T[2] == 0 and T[3] == 0):
+        raise TrimError(f"the trim of the load on the ground expected taut c1, c2 and slack c3, c4, got tensions "
+                        f"{', '.join(f'{t:.4g}' for t in T)} lb")
+    xdot, _, _ = system.evaluate(plant, x, u, mb, a, rho, z=z)
+    P_heli = system.aero_tables(a)[0]
+    sticks = [_sticks(P_heli, u[4 * i:4 * i + 4], y[2 * i + 1]) for i in range(2)]
+    return TwinTrim(attitudes=y[:4], u=u, x=x, z=z, T=T, residual=float(np.abs(xdot).max()),
+                    residual_equations=float(np.abs(res).max()), sticks=sticks, limits_hit=at_limits,
+                    method="on_ground")

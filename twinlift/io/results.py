@@ -52,18 +52,25 @@ MEASURED_COLS = list(G["measured"])
 #: the events' state (mission.events; twinlift.flight.events), last, only when the mission
 #: has events: engines out per helicopter (0, 1, 2), each cable intact (1) or broken (0)
 EVENT_COLS = list(G["events"])
+#: the load's ground contact (system.ground, twinlift.model.contact), last, only with a ground:
+#: the total normal force (lb), the lowest corner's height above the ground (ft) and the phase
+#: (PHASES' index: 0 airborne, 1 on_ground: a corner in contact)
+GROUND_COLS = list(G["ground"])
+#: the phase column's codes: its value is the index of the name
+PHASES = ("airborne", "on_ground")
 #: the air point that stands for each body in the wind columns
 WIND_POINTS = ("fus_1", "fus_2", "bar", "load")
 
 
 @functools.lru_cache(maxsize=8)
-def columns(drive: bool = False, measured: bool = False, events: bool = False) -> tuple:
+def columns(drive: bool = False, measured: bool = False, events: bool = False, ground: bool = False) -> tuple:
     """The series' column names, in order (timeseries.csv's header): the groups of
     signals.SERIES_GROUPS in order; drive: the plant has the rotor speed as a state
     (structure.Plant.drive), whose DRIVE_COLS come in their place; measured: the mission has
     sensors (structure.Structure.sensors), MEASURED_COLS; events: the mission has events
-    (structure.Structure.events), EVENT_COLS last."""
-    have = {"drive": drive, "measured": measured, "events": events}
+    (structure.Structure.events), EVENT_COLS; ground: the plant has the ground
+    (structure.Plant.ground), GROUND_COLS last."""
+    have = {"drive": drive, "measured": measured, "events": events, "ground": ground}
     return tuple(c for g, cols in G.items() if have.get(g, True) for c in cols)
 
 
@@ -77,9 +84,9 @@ def _is_rate(name: str) -> bool:
 
 
 @functools.lru_cache(maxsize=8)
-def column_units(drive: bool = False, measured: bool = False, events: bool = False) -> dict:
-    """{column: unit} of the series of columns(drive, measured, events) (also the Parquet
-    column metadata); a measured_ column has its state's unit."""
+def column_units(drive: bool = False, measured: bool = False, events: bool = False, ground: bool = False) -> dict:
+    """{column: unit} of the series of columns(drive, measured, events, ground) (also the
+    Parquet column metadata); a measured_ column has its state's unit."""
     u = {"t": "s"}
     for n in STATE_COLS:
         u[n] = "deg" if _is_angle(n) else "deg/s" if _is_rate(n) else "ft/s" if n.startswith(("xd", "yd", "zd")) \
@@ -114,21 +121,25 @@ def column_units(drive: bool = False, measured: bool = False, events: bool = Fal
     if events:
         u.update({n: "engines (0, 1, 2)" if n.startswith("engines_out") else "1 intact / 0 broken"
                   for n in EVENT_COLS})
+    if ground:
+        u.update({"contact_N": "lb", "load_bottom_ft": "ft (up, above the ground)",
+                  "phase": "0 airborne, 1 on_ground"})
     return u
 
 
 def units_of(names) -> dict:
     """column_units of a series with these column names."""
     names = set(names)
-    return column_units(DRIVE_COLS[0] in names, MEASURED_COLS[0] in names, EVENT_COLS[0] in names)
+    return column_units(DRIVE_COLS[0] in names, MEASURED_COLS[0] in names, EVENT_COLS[0] in names,
+                        GROUND_COLS[0] in names)
 
 
 def expand_columns(items, drive: bool = False, measured: bool = False, where: str = "output.columns",
-                   events: bool = False) -> tuple:
+                   events: bool = False, ground: bool = False) -> tuple:
     """The series' column names that `output.columns` items (group names of
     signals.SERIES_GROUPS or column names) select, in the series' order, ``t`` first;
     ValueError (one line, naming where) for a group or column this series does not have."""
-    have = columns(drive, measured, events)
+    have = columns(drive, measured, events, ground)
     want = {"t"}
     for item in items:
         cols = signals.SERIES_GROUPS.get(item, (item,) if item in signals.SERIES_COLUMNS else None)
@@ -136,7 +147,8 @@ def expand_columns(items, drive: bool = False, measured: bool = False, where: st
             raise ValueError(f"{where}: unknown column or group {item!r}")
         missing = [c for c in cols if c not in have]
         if missing:
-            need = {"drive": "system.engines", "measured": "mission.sensors", "events": "mission.events"}
+            need = {"drive": "system.engines", "measured": "mission.sensors", "events": "mission.events",
+                    "ground": "system.ground"}
             group = next(g for g in signals.SERIES_OPTIONAL if item == g or item in signals.SERIES_GROUPS[g])
             why = f"the series has it only with {need[group]}"
             raise ValueError(f"{where}: {item!r}: {why}")
@@ -172,7 +184,8 @@ class Selection:
         with these columns at time step dt (s)."""
         names = set(all_names)
         names = None if output.columns is None else expand_columns(
-            output.columns, DRIVE_COLS[0] in names, MEASURED_COLS[0] in names, events=EVENT_COLS[0] in names)
+            output.columns, DRIVE_COLS[0] in names, MEASURED_COLS[0] in names, events=EVENT_COLS[0] in names,
+            ground=GROUND_COLS[0] in names)
         stride = 1 if output.rate_hz is None else int(round(1.0 / (output.rate_hz * dt)))
         return cls(all_names, names, stride, output.precision)
 
@@ -225,12 +238,14 @@ def _angle_rows() -> np.ndarray:
     return np.array([_is_angle(n) or _is_rate(n) for n in STATE_COLS])
 
 
-def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False, measured=None, events=None) -> np.ndarray:
+def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False, measured=None, events=None,
+         ground=None) -> np.ndarray:
     """The series' rows (K x ncols) of a chunk: times, states at each step's start, the
     step outputs (split), commands, the plant's air input (AIR.size x K); drive: with the
     drive train's columns (columns(drive)); measured: the state the law saw (48 x K,
     internal units), with MEASURED_COLS (columns(drive, True)); events: the events' input of
-    the steps (signals.EVENT_INPUTS x K), with EVENT_COLS (columns(drive, measured, True))."""
+    the steps (signals.EVENT_INPUTS x K), with EVENT_COLS (columns(drive, measured, True)); ground: the GROUND_COLS rows (3 x K: normal force lb,
+    bottom height ft, phase code), with columns(drive, measured, events, True)."""
     x = X[:signals.NX].copy()
     x[_angle_rows()] *= RAD2DEG
     ang = list(signals.OUTPUT_ANGLES)
@@ -254,8 +269,10 @@ def rows(t, X, out, yc, u_trim, m4, air, drive: bool = False, measured=None, eve
     if events is not None:
         from ..flight.events import Schedule  # the columns of the input
         cols.append(Schedule.columns(events))
+    if ground is not None:
+        cols.append(np.asarray(ground, float))
     M = np.vstack(cols)
-    n = len(columns(drive, measured is not None, events is not None))
+    n = len(columns(drive, measured is not None, events is not None, ground is not None))
     assert M.shape[0] == n, (M.shape, n)
     return M.T
 

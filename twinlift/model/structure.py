@@ -17,6 +17,7 @@ Each field's name is the mission file's key and its values are the vocabulary's
     Structure.plant.rotor_model  system.rotor_model
     Structure.plant.engines      system.engines.model       (twinlift.model.drivetrain)
     Structure.plant.options      system.aero.uh60's model options (uh60.yaml ``option: true``)
+    Structure.plant.ground       system.ground (given or not; twinlift.model.contact)
     Structure.integrator         mission.integrator
     Structure.plant_flapping     mission.plant_flapping
     Structure.controller_rotor   mission.controller_rotor
@@ -72,12 +73,16 @@ class Plant:
     engines: "none" (the paper's constant rotor speed) or "t700": each helicopter's
     main-rotor speed a state, driven by two T700-GE-700s through a governor and the
     shaft torque balance (twinlift.model.drivetrain; carried in the step's s as "drive");
-    with the quasi-steady rotor only."""
+    with the quasi-steady rotor only.
+    ground: False (no ground: the paper's) or True (system.ground: the load's contact with a
+    ground plane, twinlift.model.contact, added to its wrench in the accelerations; its numbers,
+    the ground's height among them, are the data vector's "ground" block)."""
 
     cables: Cables = "inelastic"
     rotor_model: RotorModel = "quasi_steady"
     options: tuple | None = None
     engines: Engines = "none"
+    ground: bool = False
 
     def __post_init__(self):
         vocabulary.check("cables", self.cables, vocabulary.CABLES)
@@ -102,10 +107,11 @@ class Plant:
             object.__setattr__(self, "options", tuple(sorted(opts, key=lambda o: known.index(o[0]))))
 
     @classmethod
-    def of(cls, cables: str, a, rotor_model: str = "quasi_steady", engines: str = "none") -> "Plant":
+    def of(cls, cables: str, a, rotor_model: str = "quasi_steady", engines: str = "none",
+           ground: bool = False) -> "Plant":
         """The plant with the model options of the aerodynamic data vector `a` (system.AERO)."""
         from .system import options_of  # the data vector's layout is the system's
-        return cls(cables, rotor_model, options_of(a), engines)
+        return cls(cables, rotor_model, options_of(a), engines, bool(ground))
 
     @property
     def dynamic(self) -> bool:
@@ -182,6 +188,7 @@ class Structure:
         p = self.plant
         flapping = "dynamic" if p.dynamic else self.plant_flapping
         name = f"step_{p.cables}_{self.integrator}_{flapping}_{self.controller_rotor}_{self.outputs}"
+        name = f"{name}_ground" if p.ground else name
         name = name if self.controller is None else f"{name}_{self.controller.ident()}"
         name = f"{name}_sensed" if self.sensors else name
         name = name if self.control_line is None else f"{name}_held{self.control_line}"

@@ -33,7 +33,7 @@ import functools
 import casadi as ca
 import numpy as np
 
-from . import drivetrain, equations, params as mb_params
+from . import contact, drivetrain, equations, params as mb_params
 from .. import signals
 from ..aero import bar, load, uh60
 
@@ -42,23 +42,24 @@ NU = signals.NU
 NP = len(signals.PARAMS)
 
 #: the aerodynamic data vector: UH-60 (twinlift/aero/data/uh60.yaml), load (load.yaml) and
-#: bar (bar.yaml) entries in their files' order
+#: bar (bar.yaml) entries in their files' order, then the load's ground contact (ground.yaml,
+#: read only by a plant with the ground: structure.Plant.ground)
 AERO = signals.Layout([("uh60", tuple(uh60.describe_params())), ("load", tuple(load.load_params())),
-                       ("bar", tuple(bar.bar_params()))])
+                       ("bar", tuple(bar.bar_params())), ("ground", tuple(contact.ground_params()))])
 NA = AERO.size
 _OPTION_INDEX = {n: AERO.names.index(n) for n in uh60.MODEL_OPTIONS}
 
 
 def aero_vector(uh60_data: dict | None = None, load_data: dict | None = None,
-                bar_data: dict | None = None) -> np.ndarray:
+                bar_data: dict | None = None, ground_data: dict | None = None) -> np.ndarray:
     """The aerodynamic data vector (AERO) from full tables (defaults where None)."""
     parts = {"uh60": uh60_data or uh60.load_params(), "load": load_data or load.load_params(),
-             "bar": bar_data or bar.bar_params()}
+             "bar": bar_data or bar.bar_params(), "ground": ground_data or contact.ground_params()}
     return AERO.pack(**{k: [float(parts[k][n]) for n in AERO.names[AERO.slice(k)]] for k in parts})
 
 
-def aero_tables(a) -> tuple[dict, dict, dict]:
-    """(uh60, load, bar) dicts of the entries of an aerodynamic data vector (numbers or symbols)."""
+def aero_tables(a) -> tuple[dict, dict, dict, dict]:
+    """(uh60, load, bar, ground) dicts of the entries of an aerodynamic data vector (numbers or symbols)."""
     out = []
     for block, _ in AERO.blocks:
         sl = AERO.slice(block)
@@ -137,7 +138,7 @@ def wrench_expr(x, u, z, a, rho, air, harmonics=None, omega=None):
     helicopters (ft lb/s). harmonics: (lambda_1s, lambda_1c) of each main rotor (4) when
     its inflow is dynamic (rotor_dynamics_expr); omega: each helicopter's main-rotor speed
     (2, rad/s) when it is a state (else the data's mr_omega)."""
-    P_heli, P_load, P_bar = aero_tables(a)
+    P_heli, P_load, P_bar, _ = aero_tables(a)
     parts, power = [], []
     for n in range(4):
         R, vb, om = _body_motion(x, n)
@@ -211,6 +212,13 @@ class _Functions:
             self._made[name] = compiled.cached_function(f"system_{name}_{self.plant.cables}", self.plant.key(), build)
         return self._made[name]
 
+    def _ground(self, w, x, a):
+        """w plus the load's ground contact (twinlift.model.contact) for a plant with the
+        ground (Plant.ground); w itself otherwise. The functions' w outputs stay aerodynamic."""
+        if not getattr(self.plant, "ground", False):
+            return w
+        return w + contact.wrench_vector(x, aero_tables(a)[3])
+
     def _rotor_state(self):
         x, u, _, _, a, rho, air = _symbols()
         ae = fold_options(self.plant, a)
@@ -239,14 +247,14 @@ class _Functions:
         x, u, z, p, a, rho, air = _symbols()
         hm = ca.SX.sym("harmonics", 4)
         w, power = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air, hm)
-        x2dot, T = equations.accelerations(x, w, p, self.plant.cables)
+        x2dot, T = equations.accelerations(x, self._ground(w, x, a), p, self.plant.cables)
         return ca.Function("accel_h", [x, u, z, hm, p, a, rho, air], [x2dot, T, w, power],
                            ["x", "u", "z", "harmonics", "p", "a", "rho", "air"], ["x2dot", "T", "w", "power"])
 
     def _affine(self):
         x, u, z, p, a, rho, air = _symbols()
         w, _ = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air)
-        r_u = equations.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
+        r_u = equations.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], self._ground(w, x, a), p)
         M = equations.fn("M", self.plant.cables)(x[:signals.NX1], p)
         S = ca.jacobian(r_u, u)
         r0 = ca.substitute(r_u, u, ca.DM.zeros(NU))
@@ -259,7 +267,7 @@ class _Functions:
         ae = fold_options(self.plant, a)
         zs = rotor_state_expr(x, u, ae, rho, air)
         w, _ = wrench_expr(x, u, zs, ae, rho, air)
-        r_qs = equations.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], w, p)
+        r_qs = equations.fn("r", self.plant.cables)(x[:signals.NX1], x[signals.NX1:], self._ground(w, x, a), p)
         M = equations.fn("M", self.plant.cables)(x[:signals.NX1], p)
         S_qs = ca.jacobian(r_qs, u)
         r_qs0 = r_qs - ca.mtimes(S_qs, u)
@@ -277,14 +285,14 @@ class _Functions:
         x, u, z, p, a, rho, air = _symbols()
         om = ca.SX.sym("omega", 2)
         w, power = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air, omega=om)
-        x2dot, T = equations.accelerations(x, w, p, self.plant.cables)
+        x2dot, T = equations.accelerations(x, self._ground(w, x, a), p, self.plant.cables)
         return ca.Function("accel_om", [x, u, z, om, p, a, rho, air], [x2dot, T, w, power],
                            ["x", "u", "z", "omega", "p", "a", "rho", "air"], ["x2dot", "T", "w", "power"])
 
     def _accel(self):
         x, u, z, p, a, rho, air = _symbols()
         w, _ = wrench_expr(x, u, z, fold_options(self.plant, a), rho, air)
-        x2dot, T = equations.accelerations(x, w, p, self.plant.cables)
+        x2dot, T = equations.accelerations(x, self._ground(w, x, a), p, self.plant.cables)
         return ca.Function("accel", [x, u, z, p, a, rho, air], [x2dot, T],
                            ["x", "u", "z", "p", "a", "rho", "air"], ["x2dot", "T"])
 
@@ -293,7 +301,7 @@ class _Functions:
         ae = fold_options(self.plant, a)
         zs = rotor_state_expr(x, u, ae, rho, air)
         w, _ = wrench_expr(x, u, zs, ae, rho, air)
-        xd, T = equations.xdot_expr(x, w, p, self.plant.cables)
+        xd, T = equations.xdot_expr(x, self._ground(w, x, a), p, self.plant.cables)
         return ca.Function("xdot", [x, u, p, a, rho, air], [xd, T, zs],
                            ["x", "u", "p", "a", "rho", "air"], ["xdot", "T", "z"])
 
