@@ -37,7 +37,7 @@ CASES = [
      f"{F}: sytem: unknown key (did you mean 'system'?); valid keys here: system, trim, atmosphere, mission, output"),
     ("unknown-system", "system:\n  cabels: elastic\n", [],
      f"{F}: system.cabels: unknown key (did you mean 'cables'?); valid keys here: cables, "
-     "rotor_model, engines, air_density_slug_ft3, parameters, aero, sas, limits_deg"),
+     "rotor_model, engines, air_density_slug_ft3, parameters, aero, sas, limits_deg, ground"),
     # ---- system.engines (issue 30)
     ("engines-model", "system:\n  engines: {model: t701}\n", [],
      f"{F}: system.engines.model: expected one of 'none' or 't700', got 't701'"),
@@ -113,7 +113,8 @@ CASES = [
      "max_airspeed_kt, min_tension_lb, max_heading_error_deg, max_power_hp, min_rotor_speed_fraction, min_trim_margin_deg"),
     ("unknown-trim", "trim:\n  load_heigth_ft: 3\n", [],
      f"{F}: trim.load_heigth_ft: unknown key (did you mean 'load_height_ft'?); valid keys here: "
-     "load_position_ft, load_height_ft, bar_heading_deg, airspeed_kt, track_deg, formation_heading_deg"),
+     "load_position_ft, load_height_ft, bar_heading_deg, airspeed_kt, track_deg, formation_heading_deg, "
+     "load_on_ground, cable_slack_ft"),
     ("unknown-aero", "system:\n  aero:\n    uh60: {rhoo: 0.002}\n", [],
      f"{F}: system.aero.uh60.rhoo: unknown name (did you mean 'rho'?); the names are those of "
      "twinlift/aero/data/uh60.yaml"),
@@ -241,6 +242,22 @@ CASES = [
      "(a model option: it chooses between equations; twinlift/aero/data/uh60.yaml), got 0.5"),
     ("set-makes-segment-late", SEG3, ["mission.end_time_s=12"],
      f"{F}: mission.segments[1]: expected to end by mission.end_time_s = 12 s, got start_s + duration_s = 15 s"),
+    # ---- the ground and a load resting on it (issue 31)
+    ("ground-no-ground", "system: {cables: elastic}\ntrim: {load_on_ground: true}\n", [],
+     f"{F}: trim.load_on_ground: expected system.ground (the ground the load rests on, e.g. system: "
+     "{ground: {height_ft: 0}}) with load_on_ground: true, got no system.ground"),
+    ("ground-inelastic", "system: {ground: {height_ft: 0}}\ntrim: {load_on_ground: true}\n", [],
+     f"{F}: trim.load_on_ground: expected system.cables: elastic with load_on_ground: true (slack cables "
+     "need Eq. 29's T = max(0, ...)), got system.cables: inelastic"),
+    ("ground-slack-alone", "trim: {cable_slack_ft: 2}\n", [],
+     f"{F}: trim.cable_slack_ft: expected trim.load_on_ground: true with cable_slack_ft (the slack of a load "
+     "resting on the ground), got load_on_ground: false"),
+    ("ground-contact-name", "system: {ground: {contact: {stifness: 1000}}}\n", [],
+     f"{F}: system.ground.contact.stifness: unknown name (did you mean 'stiffness'?); the names are those of "
+     "twinlift/aero/data/ground.yaml (but height: system.ground.height_ft)"),
+    ("ground-load-below", "system: {ground: {height_ft: 10}}\n", [],
+     f"{F}: trim.load_height_ft: expected the hanging load's bottom (4 ft below its c.g.) above "
+     "system.ground.height_ft = 10 ft, got a c.g. height of 0 ft (or trim.load_on_ground: true)"),
 ]
 
 

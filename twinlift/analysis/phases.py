@@ -1,8 +1,8 @@
 """The ground phases of a flight, found in its series: lift-off, touchdown and the snatch load
 (system.ground; docs/mission.md "Pick-up and set-down").
 
-The series' ``phase`` column (twinlift.io.results.PHASES: 0 airborne, 1 on_ground: a corner of
-the load touches) changes at lift-off (1 -> 0) and touchdown (0 -> 1). A change counts when
+The series' ``phase`` column (twinlift.io.results.PHASES: 0 airborne, 1 on_ground: the ground
+carries some of the load) changes at lift-off (1 -> 0) and touchdown (0 -> 1). A change counts when
 the new phase then lasts at least DWELL_S (a bounce shorter than that is part of the
 transition), at the first step of the new phase.
 

@@ -170,8 +170,10 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
 def ground_rows(X, a) -> np.ndarray:
     """The GROUND_COLS rows (3 x K) of states X (48+ x K, internal units): the contact's total
     normal force (lb), the load's lowest corner above the ground (ft) and the phase code
-    (results.PHASES: 1 on_ground when a corner touches, else 0 airborne)."""
+    (results.PHASES: 1 on_ground while the ground carries some of the load, N > 0, else 0
+    airborne)."""
     from ..model import contact
     f = contact.function().map(X.shape[1])
-    _, _, N, n, h = (np.array(v) for v in f(X[:signals.NX], np.asarray(a, float)))
-    return np.vstack([N.ravel(), h.ravel(), (n.ravel() > 0).astype(float)])
+    g = np.asarray(a, float)[system.AERO.slice("ground")]
+    _, _, N, n, h = (np.array(v) for v in f(X[:signals.NX], g))
+    return np.vstack([N.ravel(), h.ravel(), (N.ravel() > 0).astype(float)])

@@ -287,6 +287,11 @@ class Mission:
         done = []
         structure = self.structure
         ctl = structure.controller
+        if structure.plant.ground:  # a contact the integrator cannot hold would fly silently wrong
+            try:
+                contact.check_step(self.parameters, system.aero_tables(self.aero)[3], m.time_step_s, m.integrator)
+            except ConfigError as exc:
+                raise ConfigError(f"{self.source}: {exc}") from None
         stepper = simulate.Stepper(structure, jit=jit, tiered=tiered,
                                    meanwhile=lambda: done.append(self.trim()))  # while the step compiles
         tr, trim_seconds = done[0], stepper.meanwhile_seconds

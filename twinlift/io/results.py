@@ -54,7 +54,7 @@ MEASURED_COLS = list(G["measured"])
 EVENT_COLS = list(G["events"])
 #: the load's ground contact (system.ground, twinlift.model.contact), last, only with a ground:
 #: the total normal force (lb), the lowest corner's height above the ground (ft) and the phase
-#: (PHASES' index: 0 airborne, 1 on_ground: a corner in contact)
+#: (PHASES' index: 0 airborne, 1 on_ground: the ground carries some of the load, contact_N > 0)
 GROUND_COLS = list(G["ground"])
 #: the phase column's codes: its value is the index of the name
 PHASES = ("airborne", "on_ground")

@@ -27,8 +27,9 @@ stiffness:
   source: >-
     engineering choice, per corner: the load's heave on the ground at omega_n = sqrt(4 k / m4) = 60 rad/s
     (9.5 Hz) for m4 = 734.59 slug, a static set of 0.009 ft (0.1 in): a container on firm ground or
-    timber dunnage, stiff enough not to be seen, soft enough for the step (docs/mission.md: |lambda| dt
-    = 0.15 ... 0.65 at dt = 0.0025 s against RK4's limit of 2.8)
+    timber dunnage, stiff enough not to be seen, soft enough for the step (contact.resting_modes: the
+    heave, roll and pitch modes at |lambda| = 42 ... 175 1/s, |lambda| dt below 0.45 at dt = 0.0025 s
+    against RK4's limit of 2.8)
 damping:
   value: 15400.0
   unit: lb s/ft
@@ -42,9 +43,11 @@ friction:
     engineering choice: Coulomb coefficient of a steel container on concrete, gravel or timber
     (handbook values 0.3-0.6, e.g. Marks' Standard Handbook, table of static friction, steel on wood 0.2-0.6)
 slip_speed:
-  value: 0.05
+  value: 0.2
   unit: ft/s
   source: >-
     engineering choice: the friction's regularization F_t = -mu N v / sqrt(v^2 + v_s^2); at rest it
-    acts as a damper mu N / v_s (mu g / v_s = 320 1/s per unit mass at dt 0.0025 s: 0.8, inside RK4's
-    real-axis limit of 2.78); a side force below mu N creeps at v_s F / (mu N)
+    acts as a damper mu N / v_s on each corner, whose fastest mode (the load sliding and rolling
+    together on the 4-ft arm below its c.g.) is lambda = -635 1/s: |lambda| dt = 1.6 at dt = 0.0025 s,
+    inside RK4's real-axis limit of 2.79 (contact.resting_modes; with v_s = 0.05 ft/s it was -1,770
+    1/s, beyond it: a limit cycle). A side force F below mu N makes the load creep at v_s F / (mu N)

@@ -1,0 +1,175 @@
+"""The load on the ground (issue 31, its ground part): the contact (twinlift.model.contact),
+the trim of a load resting on the ground on slack cables (trim.load_on_ground), pick-up and
+set-down under the paper's law (twinlift.control.ground_phases), lift-off, touchdown and the
+snatch ratio (twinlift.analysis.phases).
+
+Independent references: the statics of the resting load (the four corners carry its weight,
+Hooke's law gives their set; the bar hangs on c1, c2 with half its weight each, the slack
+bridle carries nothing); Coulomb's law for a sliding load; the damped two-body spring-mass
+estimate of the snatch (a load at rest picked up by a cable whose top moves at v: a peak
+dynamic tension v sqrt(k mu) times the damped overshoot, mu the reduced mass) and its
+proportionality to v; the ground-off plant's functions do not depend on the ground's numbers.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+import yaml
+
+from twinlift import Mission
+from twinlift.analysis import phases
+from twinlift.model import contact, equations, params, system
+from twinlift.model.structure import Plant, Structure
+
+EX = Path(__file__).resolve().parents[1] / "examples"
+DOC = yaml.safe_load((EX / "pickup_setdown.yaml").read_text())
+
+
+def _mission(segments=None, end=None, **trim):
+    d = copy.deepcopy(DOC)
+    d.pop("output")
+    if segments is not None:
+        d["mission"]["segments"] = segments
+    if end is not None:
+        d["mission"]["end_time_s"] = end
+    d["trim"].update(trim)
+    return Mission.from_dict(d, "pickup_setdown.yaml", base_dir=EX)
+
+
+def test_the_load_rests_on_the_ground_with_its_weight_on_the_corners_and_none_on_the_cables():
+    m = _mission()
+    tr = m.trim()
+    P, a = m.parameters, m.aero
+    W = P["m4"] * P["g"]
+    F, M, N, n_down, h = (np.array(v).ravel() for v in contact.function()(tr.x, a[system.AERO.slice("ground")]))
+    assert N[0] == pytest.approx(W, rel=1e-9)                     # the ground carries the weight
+    assert np.abs(F[:2]).max() < 1e-9 and np.abs(M).max() < 1e-6 * W  # at rest: no friction, no moment
+    assert n_down[0] == 4
+    G = system.aero_tables(a)[3]
+    assert h[0] == pytest.approx(-W / (4 * G["stiffness"]), rel=1e-9)  # Hooke: each corner sets by W / 4k
+    assert tr.T[2] == 0 and tr.T[3] == 0                           # the bridle is slack
+    assert tr.T[0] == pytest.approx(P["m3"] * P["g"] / 2, rel=1e-9)  # c1, c2 carry half the bar each
+    assert tr.T[1] == pytest.approx(P["m3"] * P["g"] / 2, rel=1e-9)
+    assert tr.residual < 1e-6                                      # all 48 derivatives: at rest
+    # the slack: each bridle cable 1 ft short of its unstretched length
+    pts = np.array(equations.fn("points")(tr.x[:24], params.vector(P, "elastic")))
+    for i, col in ((3, 2), (4, 3)):
+        gap = P[f"l{i}"] - np.linalg.norm(pts[:, col] - pts[:, 4])
+        assert gap == pytest.approx(1.0, abs=1e-9)
+
+
+def test_a_sliding_load_feels_coulomb_friction_against_its_slip():
+    m = _mission()
+    x = m.trim().x.copy()
+    V = np.array([3.0, -4.0])                      # 5 ft/s, 100 slip speeds
+    x[24 + 18:24 + 20] = V
+    F, _, N, _, _ = (np.array(v).ravel() for v in contact.function()(x, m.aero[system.AERO.slice("ground")]))
+    mu = system.aero_tables(m.aero)[3]["friction"]
+    assert np.linalg.norm(F[:2]) == pytest.approx(mu * N[0], rel=1e-4)
+    assert np.dot(F[:2], V) / (np.linalg.norm(F[:2]) * 5.0) == pytest.approx(-1.0, abs=1e-12)
+
+
+def test_without_the_ground_the_plant_does_not_see_the_grounds_numbers():
+    """The option off: the functions are the paper's (their names and keys unchanged, no
+    dependence on the data vector's ground block); on: they depend on it."""
+    assert Plant().key() == "cables=inelastic" and "ground" not in Structure().name()
+    sl = system.AERO.slice("ground")
+    for ground, expect in ((False, 0), (True, 1)):
+        f = system.functions(Plant("elastic", ground=ground))["accel"]
+        x, u, z = ca.SX.sym("x", 48), ca.SX.sym("u", 8), ca.SX.sym("z", f.size1_in(2))
+        p, a = ca.SX.sym("p", system.NP), ca.SX.sym("a", system.NA)
+        acc = f(x, u, z, p, a, ca.SX.sym("rho"), ca.SX.sym("air", f.size1_in(6)))[0]
+        nnz = ca.jacobian(acc, a[sl.start:sl.stop]).nnz()
+        assert (nnz > 0) == bool(expect)
+
+
+def test_the_phases_need_a_change_that_lasts():
+    t = np.arange(0, 3, 0.01)
+    ph = np.ones_like(t)
+    ph[100:105] = 0                   # a 0.05-s hop: not a lift-off
+    ph[150:] = 0                      # lift-off at 1.5 s
+    ph[250:] = 1                      # touchdown at 2.5 s, to the end (shorter than the dwell: the end counts)
+    tr = phases.transitions(t, ph)
+    assert [(round(a, 6), c) for a, _, c in tr] == [(1.5, 0), (2.5, 1)]
+
+
+def _snatch(duration_s):
+    """Fly a 10-ft lift of the hooks over duration_s on 1 ft of slack; (measured, estimated)
+    dynamic bridle overshoot over the weight (lb, vertical) and the top's speed (ft/s)."""
+    m = _mission([{"channel": "height", "start_s": 0.5, "duration_s": duration_s, "target_ft": 10}],
+                 end=0.5 + duration_s * 0.6)
+    run = m.run()
+    assert run.complete, run.failure
+    ev = [e for e in run.summary["events"] if e["kind"] == "lift_off"]
+    assert len(ev) == 1
+    s = run.series
+    P = m.parameters
+    k = int(np.searchsorted(s["t"].to_numpy(), ev[0]["time_s"]))
+    v = -0.5 * (s["zd1"].iloc[k] + s["zd2"].iloc[k]) + s["zd4"].iloc[k]    # top relative to the load
+    L, l3 = P["L"], P["l3"]
+    cos_a = math.sqrt(l3 ** 2 - (L / 2) ** 2) / l3                       # the bridle's angle (symmetric)
+    k12, k34 = P["k1"] + P["k2"], (P["k3"] + P["k4"]) * cos_a ** 2      # vertical stiffnesses
+    k_eff = 1 / (1 / k12 + 1 / k34)
+    tau = P["c1"] / P["k1"]                                              # the same c / k in every cable
+    assert all(P[f"c{i}"] / P[f"k{i}"] == pytest.approx(tau) for i in (1, 2, 3, 4))
+    M = P["m1"] + P["m2"] + P["m3"]
+    mu = P["m4"] * M / (P["m4"] + M)
+    zeta = tau * k_eff / (2 * math.sqrt(k_eff * mu))
+    r = math.sqrt(1 - zeta ** 2)
+    overshoot = math.exp(-zeta / r * math.atan2(r, zeta))
+    est = v * math.sqrt(k_eff * mu) * overshoot
+    end = int(np.searchsorted(s["t"].to_numpy(), ev[0]["time_s"] + 1.0))
+    meas = ((s["T3"] + s["T4"]).iloc[k:end].max()) * cos_a - P["m4"] * P["g"]
+    return meas, est, v, run
+
+
+def test_the_snatch_peak_is_the_damped_spring_mass_estimate_and_grows_with_the_lift_rate():
+    """Reference: a load at rest lifted by a Kelvin-Voigt cable (k_eff: c1 || c2 in series with
+    the bridle's vertical stiffness (k3 + k4) cos^2 a) whose top moves at v relative to it; the
+    tension reaches the weight as the load leaves the ground at rest, then the relative motion
+    is a damped oscillator of the reduced mass mu = m4 M / (m4 + M) (M: the helicopters and the
+    bar, their thrust held over the 0.2-s snatch): peak - weight = v sqrt(k_eff mu) exp(-zeta /
+    sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2) / zeta)). Tolerance 15 %: the law does respond within
+    the snatch (its model feels the growing tension), the bar's 30 slug and the cables' angles
+    change. Two lift rates: the overshoot scales with v."""
+    meas_slow, est_slow, v_slow, run = _snatch(12.0)
+    meas_fast, est_fast, v_fast, _ = _snatch(6.0)
+    assert v_fast > 1.5 * v_slow > 0.5
+    assert meas_slow == pytest.approx(est_slow, rel=0.15)
+    assert meas_fast == pytest.approx(est_fast, rel=0.15)
+    assert meas_fast / meas_slow == pytest.approx(v_fast / v_slow, rel=0.15)
+    ev = run.summary["events"][0]
+    assert ev["snatch_ratio"] == pytest.approx(ev["peak_bridle_tension_lb"] / ev["static_bridle_tension_lb"])
+    assert run.summary["metrics"]["snatch_ratio"] == ev["snatch_ratio"] > 1
+
+
+@pytest.mark.slow
+def test_the_example_picks_up_carries_1500_ft_and_sets_down():
+    """Issue 31's must-show: lift-off and touchdown listed with times, the load back on the
+    ground within 0.3 ft, the cables at rest carrying under 10 % of its weight, the snatch
+    ratio reported; the load 1,500 ft from where it started."""
+    m = Mission.from_yaml(EX / "pickup_setdown.yaml")
+    run = m.run()
+    assert run.complete, run.failure
+    kinds = [e["kind"] for e in run.summary["events"]]
+    assert kinds == ["lift_off", "touchdown"]
+    times = [e["time_s"] for e in run.summary["events"]]
+    assert times == sorted(times) and 1 < times[0] < 12 < times[1]
+    met = run.summary["metrics"]
+    s = run.series
+    P = m.parameters
+    W = P["m4"] * P["g"]
+    L, l3 = P["L"], P["l3"]
+    cos_a = math.sqrt(l3 ** 2 - (L / 2) ** 2) / l3
+    assert (s["T3"].iloc[-1] + s["T4"].iloc[-1]) * cos_a < 0.1 * W
+    assert s["contact_N"].iloc[-1] > 0.9 * W
+    assert abs(met["final_load_bottom_ft"]) < 0.3
+    assert s["phase"].iloc[-1] == 1
+    assert s["x4"].iloc[-1] == pytest.approx(1500, abs=10)
+    assert met["snatch_ratio"] > 1
