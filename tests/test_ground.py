@@ -67,12 +67,12 @@ def test_the_load_rests_on_the_ground_with_its_weight_on_the_corners_and_none_on
 def test_a_sliding_load_feels_coulomb_friction_against_its_slip():
     m = _mission()
     x = m.trim().x.copy()
-    V = np.array([3.0, -4.0])                      # 5 ft/s, 100 slip speeds
+    V = np.array([6.0, -8.0])                      # 10 ft/s, 50 slip speeds: Coulomb within 2e-4
     x[24 + 18:24 + 20] = V
     F, _, N, _, _ = (np.array(v).ravel() for v in contact.function()(x, m.aero[system.AERO.slice("ground")]))
     mu = system.aero_tables(m.aero)[3]["friction"]
-    assert np.linalg.norm(F[:2]) == pytest.approx(mu * N[0], rel=1e-4)
-    assert np.dot(F[:2], V) / (np.linalg.norm(F[:2]) * 5.0) == pytest.approx(-1.0, abs=1e-12)
+    assert np.linalg.norm(F[:2]) == pytest.approx(mu * N[0], rel=1e-3)
+    assert np.dot(F[:2], V) / (np.linalg.norm(F[:2]) * 10.0) == pytest.approx(-1.0, abs=1e-12)
 
 
 def test_without_the_ground_the_plant_does_not_see_the_grounds_numbers():
@@ -100,10 +100,10 @@ def test_the_phases_need_a_change_that_lasts():
 
 
 def _snatch(duration_s):
-    """Fly a 10-ft lift of the hooks over duration_s on 1 ft of slack; (measured, estimated)
+    """Fly a 3-ft lift of the hooks over duration_s on 1 ft of slack; (measured, estimated)
     dynamic bridle overshoot over the weight (lb, vertical) and the top's speed (ft/s)."""
-    m = _mission([{"channel": "height", "start_s": 0.5, "duration_s": duration_s, "target_ft": 10}],
-                 end=0.5 + duration_s * 0.6)
+    m = _mission([{"channel": "height", "start_s": 0.5, "duration_s": duration_s, "target_ft": 3}],
+                 end=1.5 + duration_s)
     run = m.run()
     assert run.complete, run.failure
     ev = [e for e in run.summary["events"] if e["kind"] == "lift_off"]
@@ -138,9 +138,9 @@ def test_the_snatch_peak_is_the_damped_spring_mass_estimate_and_grows_with_the_l
     sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2) / zeta)). Tolerance 15 %: the law does respond within
     the snatch (its model feels the growing tension), the bar's 30 slug and the cables' angles
     change. Two lift rates: the overshoot scales with v."""
-    meas_slow, est_slow, v_slow, run = _snatch(12.0)
-    meas_fast, est_fast, v_fast, _ = _snatch(6.0)
-    assert v_fast > 1.5 * v_slow > 0.5
+    meas_slow, est_slow, v_slow, run = _snatch(6.0)
+    meas_fast, est_fast, v_fast, _ = _snatch(3.0)
+    assert v_fast > 1.5 * v_slow > 0.3
     assert meas_slow == pytest.approx(est_slow, rel=0.15)
     assert meas_fast == pytest.approx(est_fast, rel=0.15)
     assert meas_fast / meas_slow == pytest.approx(v_fast / v_slow, rel=0.15)

@@ -428,6 +428,8 @@ def _tension_sums_constant(e: Evidence) -> Verdict:
     if not e.moves:
         return not_applicable("the mission has no horizontal move")
     t, T, moves = e.t, e.T, e.moves
+    if T[3][0] + T[4][0] <= 0:
+        return not_applicable("the load starts on slack cables (trim.load_on_ground): no initial tension to keep")
     w = (t >= moves[0]["t0"]) & (t <= moves[-1]["t1"])
     if not w.any():  # stopped before the first move
         return Verdict(None, NOT_REACHED)
