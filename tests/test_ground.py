@@ -27,6 +27,8 @@ from twinlift.analysis import phases
 from twinlift.model import contact, equations, params, system
 from twinlift.model.structure import Plant, Structure
 
+from test_view import browser  # noqa: F401 - the browser fixture (skips without Chromium)
+
 EX = Path(__file__).resolve().parents[1] / "examples"
 DOC = yaml.safe_load((EX / "pickup_setdown.yaml").read_text())
 
@@ -173,3 +175,45 @@ def test_the_example_picks_up_carries_1500_ft_and_sets_down():
     assert s["phase"].iloc[-1] == 1
     assert s["x4"].iloc[-1] == pytest.approx(1500, abs=10)
     assert met["snatch_ratio"] > 1
+
+
+
+@pytest.fixture(scope="module")
+def ground_folder(tmp_path_factory):
+    m = _mission([{"channel": "height", "start_s": 0.5, "duration_s": 3.0, "target_ft": 3}], end=5.0)
+    out = tmp_path_factory.mktemp("ground") / "run"
+    m.run().save(out, figures=False)
+    return out
+
+
+def test_the_replay_has_the_phase_and_the_events(ground_folder):
+    """The page's data carry the phase of each frame (the series' column at the step at or
+    before it), the phase names and the events; the ground is drawn at system.ground's height."""
+    from twinlift.io import view
+    data = view.from_folder(ground_folder)
+    assert data["phases"] == ["airborne", "on_ground"]
+    assert [e["kind"] for e in data["events"]] == ["lift_off"]
+    assert data["ground"]["y"] == 0.0
+    t = view.decode(data["arrays"]["t"])
+    ph = view.decode(data["arrays"]["phase"])
+    lift = data["events"][0]["time_s"]
+    assert np.all(ph[t < lift - 0.05] == 1) and np.all(ph[t > lift + 0.3] == 0)
+    assert "contact_N" in [c["key"] for c in data["channels"]]
+
+
+@pytest.mark.browser
+def test_the_replay_page_names_the_phase(browser, ground_folder, tmp_path):
+    from test_view import Opened
+    from twinlift.io import view
+    page = tmp_path / "page.html"
+    view.write_html(view.from_folder(ground_folder), page)
+    o = Opened(browser, page)
+    try:
+        assert "load on_ground" in o.page.locator("#time").inner_text()
+        o.page.locator("#slider").focus()
+        o.page.keyboard.press("End")
+        text = o.page.locator("#time").inner_text()
+        assert "load airborne (lift_off at" in text, text
+        assert o.errors == [] and o.blocked == []
+    finally:
+        o.close()

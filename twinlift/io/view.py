@@ -306,6 +306,8 @@ def _channel_specs():
         ("phi4", "load roll phi4", "deg", ["phi4"], lambda c: c["phi4"]),
         ("theta4", "load pitch theta4", "deg", ["theta4"], lambda c: c["theta4"]),
         ("psi4", "load heading psi4", "deg", ["psi4"], lambda c: c["psi4"]),
+        ("contact_N", "ground's force on the load (system.ground)", "lb", ["contact_N"], lambda c: c["contact_N"]),
+        ("load_bottom", "load's bottom above the ground", "ft", ["load_bottom_ft"], lambda c: c["load_bottom_ft"]),
         ("dz", "dz = z1 - z2", "ft", ["z1", "z2"], lambda c: c["z1"] - c["z2"]),
     ]
     for h in (1, 2):
@@ -434,6 +436,8 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
     # ground, grid, tension scale
     allpts = np.vstack([pos.reshape(-1, 3), cmd])
     ground_y = min(0.0, float(np.min(pos[:, 3, 1]))) - LOAD_SIZE_FT[2] / 2
+    if cfg is not None and cfg.system.ground is not None:  # the mission's ground (system.ground)
+        ground_y = float(cfg.system.ground.height_ft)
     margin = 150.0
     gx = _nice_range(allpts[:, 0].min() - margin, allpts[:, 0].max() + margin, 50.0)
     gz = _nice_range(allpts[:, 2].min() - margin, allpts[:, 2].max() + margin, 50.0)
@@ -458,6 +462,12 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
 
     arrays = {"t": t, "pos": pos, "quat": quat, "rotor": rotor, "points": points, "tension": tension,
               "cmd": cmd}
+    phase_names = None
+    if "phase" in series.columns:  # the ground phase at each frame (the step at or before it)
+        from . import results
+        k = np.clip(np.searchsorted(t_src, t, side="right") - 1, 0, t_src.size - 1)
+        arrays["phase"] = np.nan_to_num(np.asarray(series["phase"], float)[k])
+        phase_names = list(results.PHASES)
     channels = []
     for key, label, unit, cols, fn in spec:
         if not all(col in series.columns for col in cols):
@@ -502,6 +512,9 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
         "tension": {"range_lb": [tlo, thi], "colors": _tension_colors(), "slack_lb": 1.0},
         "channels": channels,
         "default_channel": "height",
+        "phases": phase_names,
+        "events": [{"kind": str(e.get("kind")), "time_s": float(e.get("time_s"))}
+                   for e in (summary.get("events") or []) if isinstance(e, dict) and "time_s" in e],
         "arrays": {k: encode(v) for k, v in arrays.items()},
     }
     return data
