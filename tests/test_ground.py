@@ -217,3 +217,34 @@ def test_the_replay_page_names_the_phase(browser, ground_folder, tmp_path):
         assert o.errors == [] and o.blocked == []
     finally:
         o.close()
+
+
+def test_unequal_helicopters_pick_up_with_the_power_checked_per_helicopter():
+    """Helicopter 2 lighter (m2 430 slug, 13,835 lb, against 16,400) and on a heavier,
+    stiffer cable (k2 1.5 k1; the model's cables are massless: a heavier cable is its
+    stiffness). References: the bar hangs on c1, c2 with half its weight each whatever the
+    helicopters weigh (its symmetry); each helicopter's rotor carries its weight plus its
+    cable's pull, so in hover the heavier one needs more power, by a ratio between 1 (profile
+    power alone) and the thrusts' ratio to the 3/2 (induced power alone, momentum theory)."""
+    d = copy.deepcopy(DOC)
+    d.pop("output")
+    d["system"]["parameters"].update({"m2": 430.0, "k2": 300000.0})
+    d["mission"].update({"end_time_s": 5.0, "segments": [
+        {"channel": "height", "start_s": 0.5, "duration_s": 3.0, "target_ft": 3}]})
+    m = Mission.from_dict(d, "unequal.yaml", base_dir=EX)
+    P = m.parameters
+    tr = m.trim()
+    assert tr.residual < 1e-6
+    assert tr.T[0] == pytest.approx(P["m3"] * P["g"] / 2, rel=1e-9)
+    assert tr.T[1] == pytest.approx(P["m3"] * P["g"] / 2, rel=1e-9)
+    run = m.run()
+    assert run.complete, run.failure
+    s = run.series
+    p1 = (s["P_mr_1"] + s["P_tr_1"]).iloc[0]
+    p2 = (s["P_mr_2"] + s["P_tr_2"]).iloc[0]
+    thrust_ratio = (P["m1"] * P["g"] + tr.T[0]) / (P["m2"] * P["g"] + tr.T[1])
+    assert 1.0 < p1 / p2 < thrust_ratio ** 1.5
+    chk = run.summary["checks"]["power_within_ratings"]
+    assert chk["per_helicopter_hp"][0] > chk["per_helicopter_hp"][1]
+    assert chk["value"] == pytest.approx(max(chk["per_helicopter_hp"]))
+    assert [e["kind"] for e in run.summary["events"]] == ["lift_off"]

@@ -551,10 +551,12 @@ def _D_sigma_min(e: Evidence) -> Verdict:  # noqa: N802 - the paper's D
 def _power_within_ratings(e: Evidence) -> Verdict:
     from ..aero import ratings
     r = ratings.values()
-    peak = max(float(np.max(e.s[f"P_mr_{i}"] + e.s[f"P_tr_{i}"])) for i in (1, 2))  # = metrics power_peak_hp_i
+    each = [float(np.max(e.s[f"P_mr_{i}"] + e.s[f"P_tr_{i}"])) for i in (1, 2)]  # = metrics power_peak_hp_i
+    peak = max(each)
     rating = min(r["transmission_hp"], r["engines_hp"])
     return Verdict(peak, _holds(peak < rating), limit=f"< {rating:,.0f} (transmission {r['transmission_hp']:,.0f}, "
-                                                      f"engines {r['engines_hp']:,.0f} shp)")
+                                                      f"engines {r['engines_hp']:,.0f} shp)",
+                   extra={"per_helicopter_hp": each, "helicopters_above": [i + 1 for i in (0, 1) if each[i] >= rating]})
 
 
 def half_life(t, e, t0: float) -> float:
