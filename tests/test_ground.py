@@ -248,3 +248,19 @@ def test_unequal_helicopters_pick_up_with_the_power_checked_per_helicopter():
     assert chk["per_helicopter_hp"][0] > chk["per_helicopter_hp"][1]
     assert chk["value"] == pytest.approx(max(chk["per_helicopter_hp"]))
     assert [e["kind"] for e in run.summary["events"]] == ["lift_off"]
+
+
+def test_a_step_the_contact_cannot_hold_is_refused_before_it_flies():
+    """At dt = 0.005 s RK4's |R| of the slide-and-roll mode (-635 1/s) is 1.77: refused in one
+    line naming the key and the largest step that holds (which then flies: its |R| <= 1)."""
+    from twinlift.errors import ConfigError
+    m = _mission().with_overrides({"mission.time_step_s": 0.005})
+    with pytest.raises(ConfigError, match=r"^pickup_setdown.yaml: mission.time_step_s: the load's contact .* "
+                                          r"at most about 0.0041 s") as exc:
+        m.prepare()
+    assert "\n" not in str(exc.value)
+    P, G = m.parameters, system.aero_tables(m.aero)[3]
+    lam = contact.resting_modes(P["m4"], (P["Ixx4"], P["Iyy4"], P["Izz4"]), G, g=P["g"])
+    assert contact.amplification(lam, 0.0041, "rk4").max() <= 1 + 1e-9
+    assert contact.amplification(lam, 0.0025, "rk4").max() <= 1 + 1e-9    # the example's step
+    assert np.abs(lam).max() * 0.0025 < 2.785                              # RK4's real-axis limit
