@@ -86,8 +86,10 @@ def test_the_data_tables_names_read_lightly_are_the_physics_modules():
     assert vocabulary.entry_names("uh60") == tuple(uh60.describe_params())
     assert vocabulary.entry_names("load") == tuple(load.load_params())
     assert vocabulary.entry_names("bar") == tuple(bar.bar_params())
+    from twinlift.model import contact
+    assert vocabulary.entry_names("ground") == tuple(contact.ground_params())
     assert system.AERO.names == [*vocabulary.entry_names("uh60"), *vocabulary.entry_names("load"),
-                                 *vocabulary.entry_names("bar")]
+                                 *vocabulary.entry_names("bar"), *vocabulary.entry_names("ground")]
     assert vocabulary.entry_names("sas", "gains") == sas.GAIN_NAMES
     assert vocabulary.entry_names("sas", "authority") == sas_gains.AUTHORITY_NAMES
     # the model options: 0 or 1 in the data, the ones the plant folds
