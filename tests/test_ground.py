@@ -137,15 +137,16 @@ def test_the_snatch_peak_is_the_damped_spring_mass_estimate_and_grows_with_the_l
     tension reaches the weight as the load leaves the ground at rest, then the relative motion
     is a damped oscillator of the reduced mass mu = m4 M / (m4 + M) (M: the helicopters and the
     bar, their thrust held over the 0.2-s snatch): peak - weight = v sqrt(k_eff mu) exp(-zeta /
-    sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2) / zeta)). Tolerance 15 %: the law does respond within
-    the snatch (its model feels the growing tension), the bar's 30 slug and the cables' angles
-    change. Two lift rates: the overshoot scales with v."""
+    sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2) / zeta)). Measured: 4,396 lb against 4,460 (v = 0.67
+    ft/s) and 11,422 against 11,429 (1.72 ft/s). Tolerance 5 %: the law does respond within the
+    snatch (its model feels the growing tension), the bar's 30 slug sit between the cables and
+    their angles change. Two lift rates: the overshoot scales with v."""
     meas_slow, est_slow, v_slow, run = _snatch(6.0)
     meas_fast, est_fast, v_fast, _ = _snatch(3.0)
     assert v_fast > 1.5 * v_slow > 0.3
-    assert meas_slow == pytest.approx(est_slow, rel=0.15)
-    assert meas_fast == pytest.approx(est_fast, rel=0.15)
-    assert meas_fast / meas_slow == pytest.approx(v_fast / v_slow, rel=0.15)
+    assert meas_slow == pytest.approx(est_slow, rel=0.05)
+    assert meas_fast == pytest.approx(est_fast, rel=0.05)
+    assert meas_fast / meas_slow == pytest.approx(v_fast / v_slow, rel=0.05)
     ev = run.summary["events"][0]
     assert ev["snatch_ratio"] == pytest.approx(ev["peak_bridle_tension_lb"] / ev["static_bridle_tension_lb"])
     assert run.summary["metrics"]["snatch_ratio"] == ev["snatch_ratio"] > 1
@@ -264,3 +265,14 @@ def test_a_step_the_contact_cannot_hold_is_refused_before_it_flies():
     assert contact.amplification(lam, 0.0041, "rk4").max() <= 1 + 1e-9
     assert contact.amplification(lam, 0.0025, "rk4").max() <= 1 + 1e-9    # the example's step
     assert np.abs(lam).max() * 0.0025 < 2.785                              # RK4's real-axis limit
+
+
+def test_the_grounds_numbers_are_inputs_not_structure():
+    """A new ground height, stiffness or friction is a number of the data vector: the same
+    structure (the compile cache's key), another data vector."""
+    m = _mission()
+    other = m.with_overrides({"system.ground": {"height_ft": 12.5, "contact": {"stiffness": 400000, "friction": 0.3}}})
+    assert other.structure.key() == m.structure.key() and other.structure.name() == m.structure.name()
+    G = system.aero_tables(other.aero)[3]
+    assert (G["height"], G["stiffness"], G["friction"]) == (12.5, 400000, 0.3)
+    assert m.structure.plant.ground and "ground=True" in m.structure.key()
