@@ -279,7 +279,8 @@ def series_groups_block() -> tuple[str, dict]:
     for g, cols in signals.SERIES_GROUPS.items():
         shown = " ".join(f"`{c}`" for c in cols) if len(cols) <= 16 else \
             " ".join(f"`{c}`" for c in cols[:6]) + f" ... `{cols[-1]}` ({len(cols)})"
-        extra = {"drive": " (only with system.engines)", "measured": " (only with mission.sensors)"}.get(g, "")
+        extra = {"drive": " (only with system.engines)", "measured": " (only with mission.sensors)",
+                 "events": " (only with mission.events)", "ground": " (only with system.ground)"}.get(g, "")
         lines.append(f"| `{g}` | {shown}{extra} |")
     return "\n".join(lines) + "\n", {}
 

@@ -110,7 +110,7 @@ def test_the_paper_mission_at_10_hz_has_1121_rows(paper_run):
     ("output.columns=[state, tensoins]",
      "output.columns[1]: expected a group (time, state, tensions, controls, commands, outputs, "
      "output_commands, flapping, sas, outer, load_aero, health, saturation, air, power, drive, "
-     "measured, events) or a column name of the series (did you mean 'tensions'?), got 'tensoins'"),
+     "measured, events, ground) or a column name of the series (did you mean 'tensions'?), got 'tensoins'"),
     ("output.columns=[omega_mr_1]",
      "output.columns[0]: expected a column this mission's series has: 'omega_mr_1' is written only "
      "with system.engines (model other than none)"),
@@ -120,6 +120,9 @@ def test_the_paper_mission_at_10_hz_has_1121_rows(paper_run):
     ("output.columns=[cable_intact_3]",
      "output.columns[0]: expected a column this mission's series has: 'cable_intact_3' is written only "
      "with mission.events"),
+    ("output.columns=[contact_N]",
+     "output.columns[0]: expected a column this mission's series has: 'contact_N' is written only "
+     "with system.ground"),
     ("output.rate_hz=30",
      "output.rate_hz: with mission.time_step_s = 0.0125 s: expected a rate that divides the step rate 80 Hz"),
     ("output.rate_hz=0", "output.rate_hz: expected a number > 0"),

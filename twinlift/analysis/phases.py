@@ -104,5 +104,5 @@ def add_to(card: dict, setup, flight) -> None:
     series = {c: flight.data[:, k] for k, c in enumerate(flight.columns)}
     events, metrics = detect(series, float(static[2] + static[3]), P["m4"] * P["g"])
     card["metrics"].update(metrics)
-    merged = list(card.get("events") or []) + events
-    card["events"] = sorted(merged, key=lambda e: e["time_s"])
+    from ..flight.events import merge
+    card["events"] = merge(card.get("events") or [], events)

@@ -513,8 +513,6 @@ def build(series, summary: dict, cfg=None, title: str | None = None, fps: int = 
         "channels": channels,
         "default_channel": "height",
         "phases": phase_names,
-        "events": [{"kind": str(e.get("kind")), "time_s": float(e.get("time_s"))}
-                   for e in (summary.get("events") or []) if isinstance(e, dict) and "time_s" in e],
         "arrays": {k: encode(v) for k, v in arrays.items()},
     }
     return data
