@@ -164,6 +164,10 @@ def test_engine_failure_example(tmp_path):
     assert plots.DRIVE_FIGURE in figs
     names = plots.save({plots.DRIVE_FIGURE: figs[plots.DRIVE_FIGURE]}, tmp_path)
     assert (tmp_path / names[0]).stat().st_size > 10_000
+    # the files of the run (twinlift-sim's route): the figure beside the paper's eight
+    written = [p.name for p in run.save(tmp_path / "run", formats=["parquet"])]
+    assert f"{plots.DRIVE_FIGURE}.png" in written and "fig05_load_x.png" in written
+    assert (tmp_path / "run" / f"{plots.DRIVE_FIGURE}.png").stat().st_size > 10_000
 
 
 # ---------------------------------------------------------------- the schedule and the list

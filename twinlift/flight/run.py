@@ -155,9 +155,14 @@ class Run:
         if figures and self.flight.steps > 1:
             try:
                 cols = self.flight.columns
-                names += plots.save_paper_figures({c: self.flight.data[:, k] for k, c in enumerate(cols)},
-                                                  out.stage, figure_format, dpi, title=Path(self.mission.source).stem,
+                series = {c: self.flight.data[:, k] for k, c in enumerate(cols)}
+                title = Path(self.mission.source).stem
+                names += plots.save_paper_figures(series, out.stage, figure_format, dpi, title=title,
                                                   stopped=self.stopped_text())
+                if "omega_mr_1" in series:  # system.engines: the rotor speeds and power, the events marked
+                    names += plots.save({plots.DRIVE_FIGURE: plots.drive_figure(
+                        series, self.summary.get("events", ()), title, self.stopped_text())},
+                        out.stage, figure_format, dpi)
             except OutputError as exc:
                 figure_error = exc
         elif figures:
