@@ -93,7 +93,7 @@ def test_the_key_layouts_are_the_vectors_the_functions_take():
     from twinlift.compiled import keys
     from twinlift.model import system
     lay = keys.layouts()
-    aero = [n for block in ("uh60", "load", "bar") for n in lay[f"twinlift.aero.data/{block}.yaml"]]
+    aero = [n for block in ("uh60", "load", "bar", "ground") for n in lay[f"twinlift.aero.data/{block}.yaml"]]
     assert aero == system.AERO.names
     for name in ("AIR", "CARRIED", "COMMAND", "CTRL", "STEP_OUT"):
         assert lay[name]["names"] == getattr(signals, name).names
