@@ -285,13 +285,65 @@ def series_groups_block() -> tuple[str, dict]:
     return "\n".join(lines) + "\n", {}
 
 
+#: the benchmark's JSON output the documents quote (scripts/benchmark.py --json): copied
+#: here from a run, with its date, machine and load, so that its figures are not typed by hand
+BENCHMARK_JSON = ROOT / "docs" / "benchmark.json"
+
+
+def benchmark_block() -> tuple[str, dict]:
+    """docs/performance.md: the figures of the last recorded benchmark run (BENCHMARK_JSON)."""
+    if not BENCHMARK_JSON.is_file():
+        return "(no benchmark recorded: run `python scripts/benchmark.py --json docs/benchmark.json`)\n", {}
+    R = json.loads(BENCHMARK_JSON.read_text())
+    m = R.get("machine", {})
+    load = m.get("load_avg_start") or [float("nan")] * 3
+    load_end = m.get("load_avg_end") or [float("nan")] * 3
+    rows = [f"Recorded {R.get('date', '?')} on {m.get('cpus', '?')} CPUs (Python {m.get('python', '?')}, "
+            f"CasADi {m.get('casadi', '?')}), best of {R.get('repeat', '?')}; load average (1, 5, 15 min) "
+            f"{load[0]:.1f}, {load[1]:.1f}, {load[2]:.1f} at the start, {load_end[0]:.1f} at the end "
+            "(a load above the 2 cores means other work shared them: read the ratios).", "",
+            "| figure | value |", "|---|---|"]
+    e = R.get("e2e") or {}
+    for key, tag in (("no_figures", "--no-figures"), ("figures", "with the 8 figures")):
+        r = e.get(key)
+        if not r:
+            continue
+        rows.append(f"| `twinlift-sim examples/paper_mission.yaml {tag}`, warm | {r['wall_s']:.2f} s, "
+                    f"{r['over_physics']:.1f} x its own trim + prepare + flight ({r['trim_prepare_flight_s']:.2f} s), "
+                    f"peak {r['rss_mb']:.0f} MB |")
+        if "against_wall_s" in r:
+            rows.append(f"| the same on {Path(r['against']).name}'s checkout, interleaved | {r['against_wall_s']:.2f} s: "
+                        f"this is {r['speedup']:.2f} x faster (median of pairs {r['speedup_median_pairs']:.2f}) |")
+    k = R.get("cold") or {}
+    if k.get("wall_s"):
+        rows.append(f"| `twinlift-sim examples/paper_mission.yaml`, cold (empty compile cache, tiered) | "
+                    f"{k['wall_s']:.2f} s (trim + -O0 compile {k['prepare_s']:.2f} s, flight {k['tier0_flight_s']:.2f} s); "
+                    f"the -O1 library ready {k['background_ready_s']:.1f} s after; {k['wall_s'] / k['warm_wall_s']:.1f} x "
+                    f"the warm run ({k['warm_wall_s']:.2f} s); untiered {k['untiered_wall_s']:.1f} s |")
+    c = R.get("campaign") or {}
+    if c.get("workers"):
+        rows.append(f"| one sample alone (`Mission(...).run()`, new m4) | {c['single_sample_s']:.2f} s "
+                    f"(flight {c['single_flight_s']:.2f} s) |")
+        for w, r in sorted(c["workers"].items(), key=lambda kv: int(kv[0])):
+            rows.append(f"| campaign of {c['samples']} samples, {w} worker{'s' if int(w) > 1 else ''} | "
+                        f"{r['wall_s']:.1f} s in all ({r['cluster_start_s']:.1f} s cluster start, "
+                        f"{r['warm_up_s']:.1f} s warm-up), {r['samples_per_min']:.0f} samples/min, "
+                        f"per-sample overhead {1000 * r['per_sample_overhead_s']:+.0f} ms |")
+        if "speedup_wall" in c:
+            cl = c.get("load_avg") or [float("nan")]
+            rows.append(f"| 2 workers against 1, cluster start included | {c['speedup_wall']:.2f} x "
+                        f"(samples/min {c['speedup']:.2f} x; load average {cl[0]:.1f} after it) |")
+    return "\n".join(rows) + "\n", {}
+
+
 def blocks(figures: bool = False) -> tuple[dict, dict]:
     runs = _runs()
     out, nums = {}, {}
     for name, fn in (("scorecard", lambda: scorecard_block(runs)), ("trim", trim_block),
                      ("wind_trim", wind_trim_block),
                      ("beyond", lambda: beyond_block(runs)), ("stops", lambda: stops_block(runs)),
-                     ("weather", lambda: weather_block(runs)), ("series_groups", series_groups_block)):
+                     ("weather", lambda: weather_block(runs)), ("series_groups", series_groups_block),
+                     ("benchmark", benchmark_block)):
         out[name], nums[name] = fn()
     if figures:
         weather_figure(runs, WEATHER_FIGURE)

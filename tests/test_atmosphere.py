@@ -224,6 +224,7 @@ def test_record_does_not_depend_on_its_span():
     np.testing.assert_array_equal(a(s), b(s))
 
 
+@pytest.mark.slow  # 9.5 s: long turbulence records; the fast tier keeps the spectra and the seeds
 def test_reversed_time_part_is_the_same_process():
     # the backward half must have the forward half's statistics: variance sigma^2 and the
     # lag-one correlation across s = 0 (one forward and one backward step from x0) equal to the

@@ -53,6 +53,7 @@ def test_the_papers_law_written_through_the_interface_flies_the_papers_run(lift,
     assert _max_diff(run.series, lift_paper.series) <= 1e-9
 
 
+@pytest.mark.slow  # 8 s: a second custom formulation of the paper's law; the fast tier keeps the interface's byte-identical paper run
 def test_a_custom_law_with_own_states_and_parameters_at_the_papers_numbers_is_the_paper(lift, lift_paper):
     """examples/custom_law.py with the numbers that make it the paper's (xbar: wn =
     0.25 rad/s and zeta = 1, K_P 0.0625 and K_D 0.5 of Table 3; ybar: 0.5 rad/s and 0.71, K_P

@@ -105,6 +105,7 @@ def test_events_recompile_nothing(engine_runs):
     assert np.all(run.series.P_avail_2.values[run.series.t.values >= 0.3] == ONE_ENGINE_HP)
 
 
+@pytest.mark.slow  # compiles an elastic step with events (about 13 s); the fast tier keeps the engine failure's torque balance and the schedule
 def test_release_the_load_falls_freely():
     m = Mission.from_dict({"system": {"cables": "elastic", "parameters": ELASTIC},
                            "mission": {"end_time_s": 1.2, "time_step_s": 0.0025, "integrator": "rk4",
@@ -146,6 +147,7 @@ def test_cable_break_example_stops_named_with_finite_series():
     assert np.all(s.T1.values[s.t.values >= 5.0] == 0.0) and np.all(s.T1.values[s.t.values < 5.0] > 10000.0)
 
 
+@pytest.mark.slow  # the must-show example flown and its files written (about 10 s); the fast tier keeps the engine failure on the shared runs
 def test_engine_failure_example(tmp_path):
     """The must-show case: the paper's mission, m4 = 450 slug, an engine of helicopter 1 failing
     at 40 s (examples/engine_failure.yaml): recorded, helicopter 1's rotor slows, the run stops

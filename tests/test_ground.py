@@ -131,6 +131,7 @@ def _snatch(duration_s):
     return meas, est, v, run
 
 
+@pytest.mark.slow  # two pick-ups flown (about 15 s on a quiet machine, 30 s fresh); the fast tier keeps the contact at rest, the friction, the phases and the replay's data
 def test_the_snatch_peak_is_the_damped_spring_mass_estimate_and_grows_with_the_lift_rate():
     """Reference: a load at rest lifted by a Kelvin-Voigt cable (k_eff: c1 || c2 in series with
     the bridle's vertical stiffness (k3 + k4) cos^2 a) whose top moves at v relative to it; the

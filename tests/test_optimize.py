@@ -132,6 +132,7 @@ def test_a_spec_too_large_is_refused_before_solving(tmp_path):
     assert "too large for this machine" in r.stderr and "Traceback" not in r.stderr
 
 
+@pytest.mark.slow  # 8 s: a subprocess running IPOPT to failure; the fast tier keeps the optimizer's one-line errors
 def test_ipopt_failing_on_the_linear_model_exits_3_with_its_status(tmp_path):
     """2,250 ft in at most 4 x 5 s (stage 1's time bound) within 10-deg attitudes: no
     solution; IPOPT's status and the constraint furthest beyond its bound in one line."""

@@ -28,6 +28,7 @@ def lift():
     return Mission.from_yaml(EX / "paper_mission.yaml", LIFT)
 
 
+@pytest.mark.slow  # compiles kind robust's step (about 20 s fresh); the fast tier keeps its parameter checks
 def test_robust_with_its_additions_off_is_the_papers_law_and_its_numbers_compile_nothing(lift):
     """Observer gain 0 and no load integral, but the pair's integrals (which the robust law
     replaces by the load's) given back as the load's: the robust law's v and Eq. 57 are

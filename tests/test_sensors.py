@@ -43,6 +43,7 @@ def test_the_errors_are_the_seeds_and_the_steps_alone():
     assert abs(e[i_phi].std() / (0.05 * np.pi / 180) - 1) < 0.05
 
 
+@pytest.mark.slow  # 11 s: an identity check of the sensors with zero error (compiles a variant); the fast tier keeps the noise statistics and the measured columns
 def test_sensors_without_error_fly_the_true_states_run(hover):
     """mission.sensors with zero noise and bias: the law sees x + 0 = x, the run is the
     run without sensors (bitwise: IEEE x + 0 = x)."""

@@ -156,6 +156,7 @@ def test_sensor_delay_zero_is_the_sensors_run(lift):
     assert np.array_equal(a.series.to_numpy(), b.series.to_numpy(), equal_nan=True)
 
 
+@pytest.mark.slow  # 12 s: compiles a step variant (a law with states behind the delay line); the fast tier keeps the delay shift and the hold
 def test_a_law_with_states_of_its_own_behind_the_lines(lift):
     """examples/custom_law.py (a law with an integral state of its own) at 40 Hz with a
     2-step computation delay and a 1-step sensor delay: its states and both lines share the

@@ -84,6 +84,7 @@ def test_moving_the_attachment_point_moves_the_trim_like_the_paper(trims):
     assert b["A1s_deg"] < a["A1s_deg"] and TABLE2[3.6]["A1s"] < TABLE2[0.0]["A1s"]
 
 
+@pytest.mark.slow  # 22 s: a second formulation of the trim (time-marching settle); the fast tier checks the root-finder trim against Table 2
 def test_settle_method_reaches_the_rootfinder_trim(plant, P, trims):
     """The paper's method for h = 3.6 ft (start from the h = 0 trim, let the closed loop
     come to rest) lands on the rootfinder's trim within 0.01 deg."""
