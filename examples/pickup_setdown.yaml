@@ -11,6 +11,8 @@
 # the ground and its contact: system.ground (twinlift/aero/data/ground.yaml); the law's ground
 # phases: docs/mission.md "Pick-up and set-down". Heights are the helicopters' hooks' (relative
 # to the trim): the load rises by the climb less the slack and the cables' stretch.
+# kind robust flies it too (--set mission.controller.kind=robust; its ground phases:
+# docs/controllers.md "The ground phases"); kind lqr is refused with trim.load_on_ground.
 system:
   cables: elastic
   ground: {height_ft: 0}

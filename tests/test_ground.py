@@ -33,9 +33,11 @@ EX = Path(__file__).resolve().parents[1] / "examples"
 DOC = yaml.safe_load((EX / "pickup_setdown.yaml").read_text())
 
 
-def _mission(segments=None, end=None, **trim):
+def _mission(segments=None, end=None, kind="paper", **trim):
     d = copy.deepcopy(DOC)
     d.pop("output")
+    if kind != "paper":
+        d["mission"]["controller"] = {"kind": kind}
     if segments is not None:
         d["mission"]["segments"] = segments
     if end is not None:
@@ -101,11 +103,12 @@ def test_the_phases_need_a_change_that_lasts():
     assert [(round(a, 6), c) for a, _, c in tr] == [(1.5, 0), (2.5, 1)]
 
 
-def _snatch(duration_s):
-    """Fly a 3-ft lift of the hooks over duration_s on 1 ft of slack; (measured, estimated)
-    dynamic bridle overshoot over the weight (lb, vertical) and the top's speed (ft/s)."""
+def _snatch(duration_s, kind="paper"):
+    """Fly a 3-ft lift of the hooks over duration_s on 1 ft of slack under the law `kind`;
+    (measured, estimated) dynamic bridle overshoot over the weight (lb, vertical) and the
+    top's speed (ft/s)."""
     m = _mission([{"channel": "height", "start_s": 0.5, "duration_s": duration_s, "target_ft": 3}],
-                 end=1.5 + duration_s)
+                 end=1.5 + duration_s, kind=kind)
     run = m.run()
     assert run.complete, run.failure
     ev = [e for e in run.summary["events"] if e["kind"] == "lift_off"]
@@ -131,8 +134,9 @@ def _snatch(duration_s):
     return meas, est, v, run
 
 
-@pytest.mark.slow  # two pick-ups flown (about 15 s on a quiet machine, 30 s fresh); the fast tier keeps the contact at rest, the friction, the phases and the replay's data
-def test_the_snatch_peak_is_the_damped_spring_mass_estimate_and_grows_with_the_lift_rate():
+@pytest.mark.slow  # two pick-ups flown per law (about 15 s on a quiet machine, 30 s fresh); the fast tier keeps the contact at rest, the friction, the phases and the replay's data
+@pytest.mark.parametrize("kind", ["paper", "robust"])
+def test_the_snatch_peak_is_the_damped_spring_mass_estimate_and_grows_with_the_lift_rate(kind):
     """Reference: a load at rest lifted by a Kelvin-Voigt cable (k_eff: c1 || c2 in series with
     the bridle's vertical stiffness (k3 + k4) cos^2 a) whose top moves at v relative to it; the
     tension reaches the weight as the load leaves the ground at rest, then the relative motion
@@ -141,9 +145,10 @@ def test_the_snatch_peak_is_the_damped_spring_mass_estimate_and_grows_with_the_l
     sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2) / zeta)). Measured: 4,396 lb against 4,460 (v = 0.67
     ft/s) and 11,422 against 11,429 (1.72 ft/s). Tolerance 5 %: the law does respond within the
     snatch (its model feels the growing tension), the bar's 30 slug sit between the cables and
-    their angles change. Two lift rates: the overshoot scales with v."""
-    meas_slow, est_slow, v_slow, run = _snatch(6.0)
-    meas_fast, est_fast, v_fast, _ = _snatch(3.0)
+    their angles change. Two lift rates: the overshoot scales with v. Under both laws with
+    ground phases (paper, robust)."""
+    meas_slow, est_slow, v_slow, run = _snatch(6.0, kind)
+    meas_fast, est_fast, v_fast, _ = _snatch(3.0, kind)
     assert v_fast > 1.5 * v_slow > 0.3
     assert meas_slow == pytest.approx(est_slow, rel=0.05)
     assert meas_fast == pytest.approx(est_fast, rel=0.05)
@@ -154,11 +159,14 @@ def test_the_snatch_peak_is_the_damped_spring_mass_estimate_and_grows_with_the_l
 
 
 @pytest.mark.slow
-def test_the_example_picks_up_carries_1500_ft_and_sets_down():
-    """Issue 31's must-show: lift-off and touchdown listed with times, the load back on the
-    ground within 0.3 ft, the cables at rest carrying under 10 % of its weight, the snatch
-    ratio reported; the load 1,500 ft from where it started."""
+@pytest.mark.parametrize("kind", ["paper", "robust"])
+def test_the_example_picks_up_carries_1500_ft_and_sets_down(kind):
+    """Issue 31's must-show, under both laws with ground phases: lift-off and touchdown listed
+    with times, the load back on the ground within 0.3 ft, the cables at rest carrying under
+    10 % of its weight, the snatch ratio reported; the load 1,500 ft from where it started."""
     m = Mission.from_yaml(EX / "pickup_setdown.yaml")
+    if kind != "paper":
+        m = m.with_overrides({"mission.controller.kind": kind})
     run = m.run()
     assert run.complete, run.failure
     kinds = [e["kind"] for e in run.summary["events"]]
@@ -177,6 +185,68 @@ def test_the_example_picks_up_carries_1500_ft_and_sets_down():
     assert s["phase"].iloc[-1] == 1
     assert s["x4"].iloc[-1] == pytest.approx(1500, abs=10)
     assert met["snatch_ratio"] > 1
+
+
+@pytest.mark.slow
+def test_the_robust_law_holds_over_the_resting_load_without_winding_up():
+    """kind robust's ground phases (control.robust): after a set-down short of the target
+    the load's integrals are frozen and the pair holds over the load where it lies. Reference:
+    the geometry of the resting state over the last 90 s of a 96-s hold: the bridle slack (it
+    brushes taut for under 2 % of the time, under 5 % of the weight: measured 0.5 s, 579 lb),
+    the load not dragged (x4 within 0.01 ft), the pair's offset from the load its trim's
+    (x4 - xbar, y4 - ybar within 0.5 ft at the end: measured 0.18 and 0.02 ft) and the pair
+    still (xbar within 0.2 ft, ybar 0.6 ft: measured 0.13, 0.52). Measured without the phases
+    (the law before them): the pair crept 3.6 ft forward (2.7 ft over these 90 s, ending 3.65
+    ft off its hold) and the bridle was taut for 53 s of them."""
+    m = Mission.from_yaml(EX / "pickup_setdown.yaml").with_overrides(
+        {"mission.controller.kind": "robust", "mission.end_time_s": 200})
+    run = m.run()
+    assert run.complete, run.failure
+    s = run.series
+    t = s["t"].to_numpy()
+    td = [e["time_s"] for e in run.summary["events"] if e["kind"] == "touchdown"][0]
+    late = t > td + 6
+    assert late.sum() > 0.4 * len(t)
+    bridle = (s["T3"] + s["T4"])[late].to_numpy()
+    W = m.parameters["m4"] * m.parameters["g"]
+    assert (bridle > 0).mean() < 0.02 and bridle.max() < 0.05 * W
+    assert np.ptp(s["x4"][late].to_numpy()) < 0.01
+    for off in ("x4_minus_xbar", "y4_minus_ybar"):
+        assert abs(s[f"y_{off}"].iloc[-1] - s[f"yc_{off}"].iloc[-1]) < 0.5
+    assert np.ptp(s["y_xbar"][late].to_numpy()) < 0.2 and np.ptp(s["y_ybar"][late].to_numpy()) < 0.6
+
+
+def test_lqr_is_refused_on_the_ground_in_one_line_and_a_custom_law_must_read_the_phase_signal():
+    """lqr has no ground phases (designed about an airborne trim): refused by the schema (the
+    mission file) and before it flies (with_controller). A custom law is accepted only if its
+    controls or states depend on c.carried (the ground phases' signal); robust's do."""
+    from twinlift.control.interface import Controller
+    from twinlift.errors import ConfigError
+    d = copy.deepcopy(DOC)
+    d["mission"]["controller"] = {"kind": "lqr"}
+    with pytest.raises(ConfigError, match=r"^pickup_setdown.yaml: trim.load_on_ground: expected "
+                                          r"mission.controller.kind: paper, robust or custom .* got lqr \(designed "
+                                          r"about one airborne trim") as exc:
+        Mission.from_dict(d, "pickup_setdown.yaml", base_dir=EX)
+    assert "\n" not in str(exc.value)
+    m = _mission()
+    with pytest.raises(ConfigError, match=r"^pickup_setdown.yaml: trim.load_on_ground: expected a law with "
+                                          r"ground phases .* got lqr") as exc:
+        m.with_controller("lqr").prepare()
+    assert "\n" not in str(exc.value)
+
+    def blind(c):                       # the SAS alone: never looks at the phase
+        return {"u": c.u_sas.vector}
+
+    def aware(c):                       # e.g. no correction at all while the bridle is slack
+        return {"u": c.u_sas.vector + c.carried * 0.001}
+
+    with pytest.raises(ConfigError, match=r"^pickup_setdown.yaml: trim.load_on_ground: the law .*blind does not "
+                                          r"read c.carried") as exc:
+        m.with_controller(Controller(blind, source="blind")).prepare()
+    assert "\n" not in str(exc.value)
+    assert Controller(aware, source="aware").reads_carried and not Controller(blind, source="blind").reads_carried
+    assert m.with_controller("robust").controller.reads_carried
 
 
 

@@ -899,8 +899,9 @@ TOP_KEYS = tuple(MissionFile.model_fields)
 
 
 def _ground_checks(cfg: "MissionFile") -> None:
-    """trim.load_on_ground's needs (system.ground, elastic cables, the paper's law, still air
-    at rest) and a hanging load clear of the ground."""
+    """trim.load_on_ground's needs (system.ground, elastic cables, a law with the ground phases:
+    not lqr (a custom law's use of them is checked when it is loaded: flight.mission), still
+    air at rest) and a hanging load clear of the ground."""
     t, s = cfg.trim, cfg.system
     if t.load_on_ground:
         if s.ground is None:
@@ -909,9 +910,10 @@ def _ground_checks(cfg: "MissionFile") -> None:
         if s.cables != "elastic":
             raise At(("trim", "load_on_ground"), f"expected system.cables: elastic with load_on_ground: true "
                      f"(slack cables need Eq. 29's T = max(0, ...)), got system.cables: {s.cables}")
-        if cfg.mission.controller.kind != "paper":
-            raise At(("trim", "load_on_ground"), f"expected mission.controller.kind: paper with load_on_ground: "
-                     f"true (only the paper's law has the ground phases, docs/mission.md), got {cfg.mission.controller.kind}")
+        if cfg.mission.controller.kind == "lqr":
+            raise At(("trim", "load_on_ground"), "expected mission.controller.kind: paper, robust or custom with "
+                     "load_on_ground: true, got lqr (designed about one airborne trim with the load hanging on taut "
+                     "cables: it has no ground phases, docs/controllers.md)")
         if t.airspeed_kt != 0 or cfg.atmosphere.wind.speed_kt != 0:
             raise At(("trim", "load_on_ground"), "expected still air at rest (trim.airspeed_kt: 0, no "
                      "atmosphere.wind) with load_on_ground: true (the ground trim is a hover)")

@@ -82,6 +82,11 @@ class Inputs:
     weights    the least-squares weights of Eq. 57 (Named by output)
     swing      the swing-damping gains along and across the bar (1/s)
     dt         the step (s)
+    carried    the fraction sigma of the load's weight the bridle cables carry, 0 - 1, from
+               their stretch (control.ground_phases.supported_fraction, a hook load cell):
+               with system.ground the phase signal (0: the load rests on the ground on slack
+               cables, 1: it hangs); 1 without a ground. With a ground D and fstar are
+               already the ground phases' design model (the load's mass scaled by sigma)
     """
 
     def __init__(self, terms: dict, ctrl, extra, params, states):
@@ -105,6 +110,7 @@ class Inputs:
         self.weights = Named(k["weights"], signals.OUTPUTS)
         self.swing = k["swing"]
         self.dt = e["dt"]
+        self.carried = terms.get("carried", 1.0)
         self._params, self._states = params, states
         self._updates: dict = {}
 
@@ -251,9 +257,18 @@ class Controller:
         """(parameters, states): the law's declarations (_Declared)."""
         if self._layout is None:
             params, states = _Declared("parameter"), _Declared("state")
-            _build(self, _dry_terms(), ca.SX.sym("c", signals.CTRL.size), ca.SX.sym("e", NEXTRA), params, states)
+            t = _dry_terms()
+            u, _, nxt = _build(self, t, ca.SX.sym("c", signals.CTRL.size), ca.SX.sym("e", NEXTRA), params, states)
+            self._reads_carried = bool(ca.depends_on(ca.vertcat(u, nxt), t["carried"]))
             self._layout = (params, states)
         return self._layout
+
+    @property
+    def reads_carried(self) -> bool:
+        """Whether the law's controls or next states depend on ``c.carried`` (the ground
+        phases' signal, Inputs): a law that does not cannot fly trim.load_on_ground."""
+        self.layout()
+        return self._reads_carried
 
     def _check_values(self):
         if not self.values:
@@ -290,6 +305,7 @@ def _dry_terms() -> dict:
           "u_in": signals.NU, "d_delta": signals.NU, "air_c": signals.NAIR, "fstar": signals.NY}
     t = {k: ca.SX.sym(k, n) for k, n in nm.items()}
     t["D"] = ca.SX.sym("D", signals.NY, signals.NU)
+    t["carried"] = ca.SX.sym("carried")
     t["cmd"] = signals.COMMAND.unpack(ca.SX.sym("cmd", signals.COMMAND.size))
     return t
 

@@ -35,6 +35,27 @@ The law (every symbol a 14-vector over the outputs of Eq. 50 unless said):
   cancels the yaw disturbance the tail rotors can reach, so the headings are held without
   a heading stiffness (measured: one made it worse, PARAMETERS).
 
+The ground phases (system.ground, trim.load_on_ground; docs/controllers.md "The ground
+phases"). D and f* are already the paper's ground design model (control.ground_phases: the
+load's mass scaled by the carried fraction sigma, the vertical output on the hooks), and
+sigma is the law's phase signal (``c.carried``: 0 with the load resting on slack cables, 1
+hanging; intermediate while the tension builds). On top of it the law
+
+- freezes the load's position integrals on the ground: they integrate gate sigma e_load (no
+  helicopter motion moves a resting load: integrated, its error winds them up; measured
+  without: over a 96-s ground hold after a set-down 5.8 ft short of the target the pair
+  crept 3.6 ft forward, the bridle was taut for 53 s (up to 587 lb) and the heading
+  wandered 11 deg);
+  frozen, not reset, so the pair does not jump at touchdown;
+- refers the pair's position commands to the resting load (``ground_hold_over_load``):
+  yc_xbar -> w yc_xbar + (1 - w) (x4 - yc_(x4 - xbar)), its rates by w, w = sigma (y alike):
+  on the ground the pair holds over the load where it lies, and the pair's output and the
+  load's offset no longer disagree (at the pick-up, the load at its command, both are the
+  trim's);
+- keeps the observer running (its estimate is a first-order filter of a bounded mismatch,
+  no integrator to wind up; ``ground_reset_offset_observer`` restarts the offsets' estimate
+  on slack cables instead: measured worse, PARAMETERS).
+
 Sources: the disturbance observer: W.-H. Chen, D. J. Ballance, P. J. Gawthrop and J. O'Reilly,
 "A nonlinear disturbance observer for robotic manipulators", IEEE Trans. Industrial
 Electronics 47(4), 2000 (the velocity form above); W.-H. Chen, J. Yang, L. Guo and S. Li,
@@ -92,6 +113,18 @@ PARAMETERS = {
     # the bar (1/s). Default off: measured (docs/controllers.md) it did not help here.
     "swing_along_per_s": 0.0,
     "swing_across_per_s": 0.0,
+    # the ground phases (system.ground; module docstring "The ground phases"), 1 on, 0 off.
+    # On the ground, refer the pair's position commands to the load where it rests. Engineering
+    # choice: on. Measured (examples/pickup_setdown.yaml flown to 200 s, the load set down 5.8 ft
+    # short of its target): off, the pair's xbar and the load's offset disagree on the ground
+    # and the pair stands 0.81 ft off its hold over the load at the end (0.18 ft with it on)
+    "ground_hold_over_load": 1.0,
+    # restart the load offsets' observer from a zero estimate while the bridle is slack.
+    # Default off, measured (same run): on, the pair shifted up to 1.84 ft sideways off the load
+    # after touchdown (0.28 ft with it off): the estimate is bounded on the ground
+    # (a filter, not an integrator) and it cancels the design model's wrong pendulum
+    # prediction for the resting load
+    "ground_reset_offset_observer": 0.0,
 }
 
 _I = signals.OUTPUTS.index
@@ -104,11 +137,20 @@ def law(c: interface.Inputs) -> dict:
     KI[_I("xbar")] = KI[_I("ybar")] = 0.0     # the pair's integrals: replaced by the load's (below)
     KP, KD, KI = (ca.vertcat(*g) for g in (KP, KD, KI))
     y, yd = c.y.vector, c.ydot.vector
-    v = feedback.outer_loop(y, yd, c.xi.vector, c.yc.vector, c.ycd.vector, c.ycdd.vector, KP, KD, KI,
+    sigma = c.carried                  # the ground phases' signal: 0 on the ground, 1 hanging
+    # on the ground (1 - sigma) the pair's position command is over the load where it rests
+    w_air = 1 - p["ground_hold_over_load"] * (1 - sigma)
+    yc, ycd, ycdd = (list(ca.vertsplit(n.vector)) for n in (c.yc, c.ycd, c.ycdd))
+    for pair, off, x4 in (("xbar", "x4_minus_xbar", "x4"), ("ybar", "y4_minus_ybar", "y4")):
+        k = _I(pair)
+        yc[k] = w_air * yc[k] + (1 - w_air) * (c.x[x4] - c.yc[off])
+        ycd[k], ycdd[k] = w_air * ycd[k], w_air * ycdd[k]
+    yc, ycd, ycdd = ca.vertcat(*yc), ca.vertcat(*ycd), ca.vertcat(*ycdd)
+    v = feedback.outer_loop(y, yd, c.xi.vector, yc, ycd, ycdd, KP, KD, KI,
                             ca.vertcat(p["swing_along_per_s"], p["swing_across_per_s"]), c.x["psi3"])
     extra = [0.0] * signals.NY
     speed = ca.sqrt(c.ycd["xbar"] ** 2 + c.ycd["ybar"] ** 2)
-    gate = ca.if_else(speed < p["load_integral_below_fps"], 1.0, 0.0)
+    gate = ca.if_else(speed < p["load_integral_below_fps"], 1.0, 0.0) * sigma
     for axis, pair, off in (("x", "xbar", "x4_minus_xbar"), ("y", "ybar", "y4_minus_ybar")):
         e_load = c.yc[pair] + c.yc[off] - c.y[pair] - c.y[off]        # the load's own error (ft)
         li = c.state(f"load_integral_{axis}")                          # ft s
@@ -122,13 +164,24 @@ def law(c: interface.Inputs) -> dict:
     L = p["dob_bandwidth_rad_s"]
     rate_err = yd - c.ycd.vector
     d_hat = z + L * rate_err
-    u_out = feedback.least_squares(c.D, v - c.fstar - p["dob_gain"] * d_hat, c.weights.vector)
+    # ground_reset_offset_observer (default off, PARAMETERS): on the ground the load's offset
+    # channels' estimate enters by sigma
+    on_load = [1.0] * signals.NY
+    for k in signals.LOAD_OFFSETS:
+        on_load[k] = 1 - p["ground_reset_offset_observer"] * (1 - sigma)
+    on_load = ca.vertcat(*on_load)
+    d_used = on_load * d_hat
+    u_out = feedback.least_squares(c.D, v - c.fstar - p["dob_gain"] * d_used, c.weights.vector)
     u = ca.fmin(ca.fmax(c.u_sas.vector + u_out, c.u_min.vector), c.u_max.vector)
     a_pred = c.fstar + ca.mtimes(c.D, u - c.u_sas.vector)      # the nominal model's y''
     z_next = z + c.dt * (-L * z - L * (L * rate_err + a_pred - c.ycdd.vector))
+    # ... and their observer restarts from a zero estimate while the bridle is slack
+    # (z = -L (y' - yc'): d^ = 0), blended by sigma so it runs as before once the load hangs
+    # (off: on_load = 1, the observer as without a ground)
+    z_next = on_load * z_next + (1 - on_load) * (-L * rate_err)
     for k, n in enumerate(signals.OUTPUTS):
         c.update(f"dob_z_{n}", z_next[k])
-    return {"u": u, "v": v - p["dob_gain"] * d_hat}
+    return {"u": u, "v": v - p["dob_gain"] * d_used}
 
 
 def controller(parameters: dict | None = None) -> interface.Controller:

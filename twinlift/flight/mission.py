@@ -287,6 +287,7 @@ class Mission:
         done = []
         structure = self.structure
         ctl = structure.controller
+        _ground_law_check(self, ctl)
         if structure.plant.ground:  # a contact the integrator cannot hold would fly silently wrong
             try:
                 contact.check_step(self.parameters, system.aero_tables(self.aero)[3], m.time_step_s, m.integrator)
@@ -456,6 +457,22 @@ def _resolve_controller(controller, mission):
         return controller
     raise ConfigError(f"{mission.source}: with_controller: expected a twinlift.control.interface.Controller, "
                       f"'lqr', 'robust' or 'paper', got {controller!r}")
+
+
+def _ground_law_check(mission, ctl) -> None:
+    """trim.load_on_ground needs a law with ground phases (docs/controllers.md): the paper's
+    (control.ground_phases) or one that reads the phase signal c.carried (kind robust does);
+    not lqr (one design about an airborne trim). One line naming the key, else nothing."""
+    if not mission.config.trim.load_on_ground or ctl is None:
+        return
+    if ctl.kind == "lqr":
+        raise ConfigError(f"{mission.source}: trim.load_on_ground: expected a law with ground phases (paper, "
+                          "robust or custom), got lqr (designed about one airborne trim with the load hanging on "
+                          "taut cables: it has no ground phases, docs/controllers.md)")
+    if not ctl.reads_carried:
+        raise ConfigError(f"{mission.source}: trim.load_on_ground: the law {ctl.origin} does not read c.carried "
+                          "(the bridle's carried fraction, the ground phases' signal): expected a law with ground "
+                          "phases (docs/controllers.md, \"The ground phases\")")
 
 
 def _file_controller(mission):

@@ -253,7 +253,9 @@ def design_terms(structure: Structure):
     controller_parameters, controller_aero, rho, k = signals.CTRL unpacked) -> {u_in,
     d_delta (the SAS, Eqs. 43-45), y, ydot (Eqs. 50-51), D, fstar (Eq. 56)} (SX), for the
     structure's controller_rotor, outputs, and the plant's rotor model and options
-    (:func:`control_law`)."""
+    (:func:`control_law`), and carried: the fraction sigma of the load's weight the bridle
+    carries (control.ground_phases.supported_fraction; 1 without a ground), the ground
+    phases' signal for a law built through control.interface (kind robust)."""
     # the design model flies at the nominal rotor speed (engines "none") whatever the plant's
     # and without the ground: on the ground the paper's law has its phases (control.ground_phases)
     law_plant = dataclasses.replace(structure.plant, cables="inelastic", engines="none", ground=False)
@@ -261,8 +263,10 @@ def design_terms(structure: Structure):
     ground = structure.plant.ground
 
     def terms(x, u_prev, air_c, pc, ac, rho, k):
+        carried = 1.0      # the bridle's carried fraction sigma: 1 without a ground (the load hangs)
         if ground:
             from ..control import ground_phases
+            carried = ground_phases.supported_fraction(x[:signals.NX1], pc)
             p_out, pc = pc, ground_phases.design_parameters(x[:signals.NX1], pc)
         if structure.controller_rotor == "frozen":
             z = f["rotor_state"](x, u_prev, ac, rho, air_c)
@@ -277,7 +281,7 @@ def design_terms(structure: Structure):
         if ground:
             y_out = ground_phases.outputs(x[:signals.NX1], p_out)
         y, ydot, D, fstar = feedback.feedback_terms(x, M, r_tilde, S, y_out)
-        return {"u_in": u_in, "d_delta": dd, "y": y, "ydot": ydot, "D": D, "fstar": fstar}
+        return {"u_in": u_in, "d_delta": dd, "y": y, "ydot": ydot, "D": D, "fstar": fstar, "carried": carried}
     return terms
 
 
