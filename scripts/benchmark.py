@@ -502,10 +502,72 @@ def section_optimize(args, R):
     R["optimize"]["whole"] = {"wall_s": wall, "move_time_s": res.move_time_s, "stages_s": w}
 
 
+def section_sample_map(args, R):
+    """Issue 29: several samples in one compiled call (the fused chunk mapped over samples,
+    CasADi Function.map) against one sample per call (Stepper.run_fused, the campaigns' path).
+    The flights only (no monitor, no series): N paper missions with new load masses."""
+    import numpy as np
+    import twinlift as tl
+    from twinlift import signals
+    from twinlift.flight import simulate
+    end = 10 if args.quick else 112
+    N = 4
+    print(f"\n10. Samples in one compiled call: {N} paper missions ({end} s, m4 varied), flights only")
+    base = tl.Mission.from_yaml(MISSION, shortened(end))
+    setups = [base.with_overrides({"m4": 808.0 * (0.9 + 0.05 * k)}).prepare() for k in range(N)]
+    st = setups[0].stepper
+    inputs = []
+    for setup in setups:
+        t = np.arange(setup.n_steps) * setup.dt
+        yc, ycd, ycdd = setup.command_generator()(t)
+        s0 = simulate.carried_state(st.structure, setup.trim.x, setup.trim.u, setup.plant_aero, setup.rho,
+                                    setup.air(np.zeros(1))[signals.AIR.slice("plant"), 0])
+        inputs.append((s0, np.vstack([yc, ycd, ycdd]), setup.air(t), setup.constants()))
+    if len(st.fused.name_in()) != 4:
+        line("mapped over samples", "not measured: the step has extra inputs")
+        return
+
+    def one_per_call():
+        t0 = time.perf_counter()
+        finals = [setup.stepper.run_fused(*inp)[0][:, -1] for setup, inp in zip(setups, inputs)]
+        return time.perf_counter() - t0, finals
+
+    def mapped(mode, threads=None):
+        G = st.fused.map(N, mode, threads) if threads else st.fused.map(N, mode)
+        K, C = st.chunk, inputs[0][1].shape[1]
+        s_in = np.column_stack([inp[0] for inp in inputs])
+        const = np.column_stack([simulate.pack_constants(inp[3], st.run_constants) for inp in inputs])
+        t0 = time.perf_counter()
+        for j0 in range(0, C, K):
+            n = min(K, C - j0)
+            cols = [np.pad(inp[1][:, j0:j0 + n], ((0, 0), (0, K - n)), mode="edge") for inp in inputs]
+            airs = [np.pad(inp[2][:, j0:j0 + n], ((0, 0), (0, K - n)), mode="edge") for inp in inputs]
+            S, _ = G(s_in, np.hstack(cols), np.hstack(airs), const)
+            S = np.asarray(S)
+            s_in = np.column_stack([S[:, i * K + n - 1] for i in range(N)])
+        return time.perf_counter() - t0, [s_in[:, i] for i in range(N)]
+
+    seq, ser, thr = [], [], []
+    for _ in range(args.repeat):
+        a, fa = one_per_call()
+        b, fb = mapped("serial")
+        c, fc = mapped("thread", 2)
+        seq.append(a), ser.append(b), thr.append(c)
+    same = max(float(np.max(np.abs(x - y))) for x, y in zip(fa, fb))
+    same_t = max(float(np.max(np.abs(x - y))) for x, y in zip(fa, fc))
+    line(f"{N} samples, one per call (Stepper.run_fused)", s(best(seq)))
+    line(f"{N} samples in one call per chunk, map serial", s(best(ser)), f"{best(seq) / best(ser):.2f} x; "
+         f"final states equal within {same:.1e}")
+    line(f"{N} samples in one call per chunk, map thread (2)", s(best(thr)), f"{best(seq) / best(thr):.2f} x; "
+         f"within {same_t:.1e}")
+    R["sample_map"] = {"samples": N, "end_time_s": end, "one_per_call_s": best(seq), "map_serial_s": best(ser),
+                       "map_thread2_s": best(thr), "max_state_difference": max(same, same_t)}
+
+
 SECTIONS = {"paper": section_paper, "e2e": section_e2e, "cold": section_cold, "numbers": section_numbers,
             "recipe": section_recipe, "campaign": section_campaign, "plants": section_plants,
             "turbulence": section_turbulence, "controllers": section_controllers,
-            "optimize": section_optimize}
+            "optimize": section_optimize, "sample_map": section_sample_map}
 QUICK_SKIP = {"cold", "recipe", "campaign"}
 
 

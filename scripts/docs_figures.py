@@ -290,8 +290,9 @@ def series_groups_block() -> tuple[str, dict]:
 BENCHMARK_JSON = ROOT / "docs" / "benchmark.json"
 
 
-def benchmark_block() -> tuple[str, dict]:
-    """docs/performance.md: the figures of the last recorded benchmark run (BENCHMARK_JSON)."""
+def benchmark_block(parts=("paper", "e2e", "cold", "campaign", "sample_map")) -> tuple[str, dict]:
+    """README, docs/performance.md (every part), docs/campaigns.md (the campaign's): the
+    figures of the last recorded benchmark run (BENCHMARK_JSON)."""
     if not BENCHMARK_JSON.is_file():
         return "(no benchmark recorded: run `python scripts/benchmark.py --json docs/benchmark.json`)\n", {}
     R = json.loads(BENCHMARK_JSON.read_text())
@@ -303,7 +304,14 @@ def benchmark_block() -> tuple[str, dict]:
             f"{load[0]:.1f}, {load[1]:.1f}, {load[2]:.1f} at the start, {load_end[0]:.1f} at the end "
             "(a load above the 2 cores means other work shared them: read the ratios).", "",
             "| figure | value |", "|---|---|"]
-    e = R.get("e2e") or {}
+    p = R.get("paper") or {} if "paper" in parts else {}
+    if p.get("flight_fused_s"):
+        rows.append(f"| the flight of the paper's mission ({p['end_time_s']:.0f} s), fused chunks | {p['flight_fused_s']:.3f} s "
+                    f"({p['end_time_s'] / p['flight_fused_s']:.0f} x real time, {p['steps_per_s']:,.0f} steps/s); step by step "
+                    f"{p['flight_steps_s']:.2f} s ({p['flight_steps_s'] / p['flight_fused_s']:.1f} x) |")
+        rows.append(f"| trim + prepare + first flight, fresh process, warm cache | {p['first_flight_total_s']:.2f} s "
+                    f"(of it trim + prepare {p['prepare_s']:.2f} s; the import before it {p['import_s']:.2f} s) |")
+    e = R.get("e2e") or {} if "e2e" in parts else {}
     for key, tag in (("no_figures", "--no-figures"), ("figures", "with the 8 figures")):
         r = e.get(key)
         if not r:
@@ -314,13 +322,13 @@ def benchmark_block() -> tuple[str, dict]:
         if "against_wall_s" in r:
             rows.append(f"| the same on {Path(r['against']).name}'s checkout, interleaved | {r['against_wall_s']:.2f} s: "
                         f"this is {r['speedup']:.2f} x faster (median of pairs {r['speedup_median_pairs']:.2f}) |")
-    k = R.get("cold") or {}
+    k = R.get("cold") or {} if "cold" in parts else {}
     if k.get("wall_s"):
         rows.append(f"| `twinlift-sim examples/paper_mission.yaml`, cold (empty compile cache, tiered) | "
                     f"{k['wall_s']:.2f} s (trim + -O0 compile {k['prepare_s']:.2f} s, flight {k['tier0_flight_s']:.2f} s); "
                     f"the -O1 library ready {k['background_ready_s']:.1f} s after; {k['wall_s'] / k['warm_wall_s']:.1f} x "
                     f"the warm run ({k['warm_wall_s']:.2f} s); untiered {k['untiered_wall_s']:.1f} s |")
-    c = R.get("campaign") or {}
+    c = R.get("campaign") or {} if "campaign" in parts else {}
     if c.get("workers"):
         rows.append(f"| one sample alone (`Mission(...).run()`, new m4) | {c['single_sample_s']:.2f} s "
                     f"(flight {c['single_flight_s']:.2f} s) |")
@@ -333,6 +341,12 @@ def benchmark_block() -> tuple[str, dict]:
             cl = c.get("load_avg") or [float("nan")]
             rows.append(f"| 2 workers against 1, cluster start included | {c['speedup_wall']:.2f} x "
                         f"(samples/min {c['speedup']:.2f} x; load average {cl[0]:.1f} after it) |")
+    sm = R.get("sample_map") or {} if "sample_map" in parts else {}
+    if sm.get("one_per_call_s"):
+        rows.append(f"| {sm['samples']} samples flown one per compiled call, against all in one call per chunk "
+                    f"(the chunk mapped over samples) | {sm['one_per_call_s']:.2f} s against {sm['map_serial_s']:.2f} s "
+                    f"(map serial: {sm['one_per_call_s'] / sm['map_serial_s']:.2f} x) and {sm['map_thread2_s']:.2f} s "
+                    f"(2 threads: {sm['one_per_call_s'] / sm['map_thread2_s']:.2f} x); same states |")
     return "\n".join(rows) + "\n", {}
 
 
@@ -343,7 +357,8 @@ def blocks(figures: bool = False) -> tuple[dict, dict]:
                      ("wind_trim", wind_trim_block),
                      ("beyond", lambda: beyond_block(runs)), ("stops", lambda: stops_block(runs)),
                      ("weather", lambda: weather_block(runs)), ("series_groups", series_groups_block),
-                     ("benchmark", benchmark_block)):
+                     ("benchmark", benchmark_block),
+                     ("benchmark_campaign", lambda: benchmark_block(("campaign",)))):
         out[name], nums[name] = fn()
     if figures:
         weather_figure(runs, WEATHER_FIGURE)
