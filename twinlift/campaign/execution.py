@@ -191,6 +191,13 @@ def _workers_ignore_sigint():
     if threading.current_thread() is not threading.main_thread():
         yield
         return
+    # multiprocessing's resource tracker started now, before the mask: the spawn of the first
+    # worker would start it, and starting it unblocks SIGINT in the thread that does so
+    # (CPython's resource_tracker.ensure_running lifts the mask it set for the tracker's own
+    # spawn), which let a Ctrl-C reach the starting workers ("Nanny failed to start", exit 6)
+    from multiprocessing import resource_tracker
+    with contextlib.suppress(Exception):
+        resource_tracker.ensure_running()
     signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
         yield
