@@ -24,7 +24,9 @@
            it, the flights interleaved; and (not --quick) the field of a 3,000-s hover and of
            a 3,000-s flight at 60 kt: memory, grid, time to build and to read
   controllers  the laws of issue 28 (twinlift.control.interface) against the paper's, per
-           step: the paper's law written as a custom law, examples/custom_law.py, kind lqr
+           step: the paper's law written as a custom law, examples/custom_law.py, kind lqr;
+           and the paper's law as a Python function (kind python) against it compiled, at
+           20 Hz and 80 Hz (every step)
   optimize the optimizer (twinlift-optimize, docs/optimize.md): the closed loop's exact
            Jacobians per point, stage 1 (minimum time on the trim's linear model, IPOPT) and,
            in full mode, the whole of examples/optimize_move.yaml once (stage 2 flies the
@@ -449,6 +451,26 @@ def section_controllers(args, R):
     for k, v in times.items():
         line(f"flight, {k}", s(best(v)), f"{best(v) / base:.2f} x the paper's, {1e6 * best(v) / n:.0f} us/step")
     R["controllers"] = {k: best(v) for k, v in times.items()}
+    # kind python (twinlift.control.python_law) against the same law compiled, at the same rate
+    from twinlift.control import PythonController
+    import python_paper_law
+    py = {}
+    for hz in (20, 80):   # 20 Hz: the slowest rate at which the paper's law flies the 112 s (10 Hz: heading lost at 43.7 s)
+        mh = m.with_overrides({"mission.controller.rate_hz": hz})
+        py[f"the paper's law compiled (custom, tests/paper_law.py) at {hz} Hz"] = \
+            mh.with_controller(Controller(paper_law.build)).prepare()
+        py[f"the paper's law as a Python function (kind python, tests/python_paper_law.py) at {hz} Hz"] = \
+            mh.with_controller(PythonController(python_paper_law.control)).prepare()
+    ptimes = {k: [] for k in py}
+    for _ in range(args.repeat):
+        for k, setup in py.items():
+            ptimes[k].append(fly.fly(setup).wall_seconds)
+    keys = list(py)
+    for i in range(0, len(keys), 2):
+        c, p = best(ptimes[keys[i]]), best(ptimes[keys[i + 1]])
+        line(f"flight, {keys[i]}", s(c), f"{c / base:.2f} x the paper's, {1e6 * c / n:.0f} us/step")
+        line(f"flight, {keys[i + 1]}", s(p), f"{p / c:.2f} x compiled at that rate, {1e6 * p / n:.0f} us/step")
+    R["controllers"].update({k: best(v) for k, v in ptimes.items()})
 
 
 def section_optimize(args, R):

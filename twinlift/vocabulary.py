@@ -24,7 +24,8 @@ words (tests/test_structure.py checks both).
    Outputs        OUTPUT_SETS       (none: Python only)      paper (Eq. 50), attachment (the trim's
                                                              hold loop: attachment points for c.g.s)
    ControllerKind CONTROLLER_KINDS  mission.controller.kind  paper (Eqs. 50-58), lqr, robust, custom
-                                                             (twinlift.control.interface)
+                                                             (twinlift.control.interface), python
+                                                             (twinlift.control.python_law)
    ============== ================= ======================== =====================================
 
    ``CABLES`` is also what ``make generate`` derives (modeling/statespace.py ``CABLE_MODELS``,
@@ -61,7 +62,7 @@ Integrator = Literal["paper", "rk4"]
 PlantFlapping = Literal["lagged", "physical"]
 ControllerRotor = Literal["quasi_steady", "frozen"]
 Outputs = Literal["paper", "attachment"]
-ControllerKind = Literal["paper", "lqr", "robust", "custom"]
+ControllerKind = Literal["paper", "lqr", "robust", "custom", "python"]
 #: the kinds of mission.events (twinlift.flight.events): not a structural choice (an event's
 #: kind and time are run-time inputs of the step), the words of the key
 EventKind = Literal["engine_failure", "cable_break", "release"]

@@ -72,13 +72,12 @@ def _run(args) -> int:
                 setup = mission.prepare()
                 sig.flying()  # from here on an interrupt stops the flight and keeps what was flown
                 tr = setup.trim
+                law = setup.python_law or setup.structure.controller   # kind python: the user's function
                 if not args.quiet:
                     common._say(f"twinlift-sim: {args.mission}: trimmed ({tr.method}, residual {tr.residual:.1e}); "
                                 f"flying {mission.config.mission.end_time_s:g} s at dt = {setup.dt:g} s "
                                 f"({mission.config.mission.integrator}, {mission.config.system.cables} cables"
-                                + ("" if setup.structure.controller is None
-                                   else f", controller {setup.structure.controller.kind}: "
-                                        f"{setup.structure.controller.origin}") + ")")
+                                + ("" if law is None else f", controller {law.kind}: {law.origin}") + ")")
                 sinks, written = [], []
                 loading.join()  # before the CSV writer's fork
                 if "csv" in o.formats:

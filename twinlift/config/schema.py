@@ -565,7 +565,8 @@ class Controller(_Strict):
 
     kind: paper (Eqs. 50-58 with mission.gains), lqr (twinlift.control.lqr, designed about
     the mission's trim), robust (twinlift.control.robust: Eqs. 56-58 with integral action on
-    the load and the headings and a disturbance observer) or custom (law: a user's CasADi law). parameters: the law's own
+    the load and the headings and a disturbance observer), custom (law: a user's CasADi law) or
+    python (law: a user's Python function, called at rate_hz: twinlift.control.python_law). parameters: the law's own
     numbers by name (inputs of the compiled step: a change recompiles nothing); their
     names are checked against the law's when the mission is prepared."""
 
@@ -582,11 +583,12 @@ class Controller(_Strict):
 
     @model_validator(mode="after")
     def _law(self):
-        if self.kind == "custom" and self.law is None:
-            raise At(("law",), "expected the custom law as 'file.py:function' (relative to the mission file) "
-                               "or 'package.module:function' with kind: custom, got nothing")
-        if self.kind != "custom" and self.law is not None:
-            raise At(("law",), f"expected no law with kind: {self.kind} (a law is kind: custom's), got {self.law!r}")
+        if self.kind in ("custom", "python") and self.law is None:
+            raise At(("law",), f"expected the {self.kind} law as 'file.py:function' (relative to the mission file) "
+                               f"or 'package.module:function' with kind: {self.kind}, got nothing")
+        if self.kind not in ("custom", "python") and self.law is not None:
+            raise At(("law",), f"expected no law with kind: {self.kind} (a law is kind custom's or python's), "
+                               f"got {self.law!r}")
         if self.kind == "paper" and self.parameters:
             raise At(("parameters",), "expected no parameters with kind: paper (its gains are mission.gains), "
                                       f"got {', '.join(self.parameters)}")

@@ -1,7 +1,8 @@
 """The chunk loop of a flight: a prepared mission flown step by step on the compiled step.
 
 fly(setup) flies a twinlift.flight.mission.Setup chunk by chunk (the fused path by
-default), streaming rows to sinks, checking each chunk for the run-time failures of
+default; with a kind python law, each chunk sample by sample: twinlift.control.python_law),
+streaming rows to sinks, checking each chunk for the run-time failures of
 twinlift.flight.monitor, and returns a Flight (the series, complete or not, the failure).
 """
 
@@ -90,6 +91,10 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
     done = 0
     m4 = setup.parameter("m4")
     run = st.run_fused if path == "fused" else st.run_steps
+    python_law = None
+    if getattr(setup, "python_law", None) is not None:  # kind python: the chunk sample by sample
+        from .sampled import SampledFlight as PythonFlight
+        python_law = PythonFlight(setup, setup.python_law)
     const = setup.constants()
     system.check_options(st.structure.plant, setup.plant_aero, "the plant's aerodynamic data (setup.plant_aero)")
     system.check_options(st.structure.plant, setup.controller_aero,
@@ -106,7 +111,10 @@ def fly(setup, sinks=(), path: str = "fused", progress=None, stop_flag=None) -> 
             sens.update(setup.timing.inputs(steps))
         if evented:  # the engines' and cables' factors of these steps (twinlift.flight.events)
             sens["events"] = setup.events.inputs(steps)
-        S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, const, **sens)
+        if python_law is not None:
+            S, OUT = python_law.run(s, np.vstack([yc, ycd, ycdd]), airs, const, steps, final, **sens)
+        else:
+            S, OUT = (st.run_steps if final else run)(s, np.vstack([yc, ycd, ycdd]), airs, const, **sens)
         out = simulate.split_outputs(OUT)
         out["sigma_min"], out["rank_D"] = singular_values(out["D"])
         X = np.hstack([s[:, None], S[:, :-1]])  # the state at the start of each step

@@ -114,8 +114,10 @@ class Mission:
 
     def with_controller(self, controller) -> "Mission":
         """The same mission flown by another law: a twinlift.control.interface.Controller (a
-        custom law: ``Controller(build, parameters={...})``), "lqr", "robust" or "paper"
-        (docs/controllers.md). The mission file's mission.controller is then ignored."""
+        custom law: ``Controller(build, parameters={...})``), a
+        twinlift.control.PythonController (kind python: a Python function called at
+        mission.controller.rate_hz, ``PythonController(control, parameters={...})``),
+        "lqr", "robust" or "paper" (docs/controllers.md). The mission file's mission.controller is then ignored."""
         m = Mission(self.config, self.source, self._document, self.base_dir)
         m._controller, m._given_controller = _resolve_controller(controller, self), True
         return m
@@ -124,7 +126,9 @@ class Mission:
     def controller(self):
         """The law that flies the mission: None for the paper's (mission.controller.kind paper),
         else a twinlift.control.interface.Controller (with_controller's, or the file's:
-        kind lqr, robust (twinlift.control.robust), or custom with its law loaded from mission.controller.law)."""
+        kind lqr, robust (twinlift.control.robust), or custom with its law loaded from mission.controller.law),
+        or a twinlift.control.python_law.PythonController (kind python: the function of
+        mission.controller.law)."""
         if self._controller is _FROM_FILE:
             self._controller = _file_controller(self)
         return self._controller
@@ -165,7 +169,8 @@ class Mission:
         return Structure(plant=Plant.of(s.cables, self.aero, s.rotor_model, s.engines.model, s.ground is not None),
                          integrator=m.integrator,
                          plant_flapping=m.plant_flapping, controller_rotor=m.controller_rotor,
-                         controller=self.controller, sensors=m.sensors is not None, events=bool(m.events),
+                         controller=_compiled_law(self.controller), sensors=m.sensors is not None,
+                         events=bool(m.events),
                          **self._lines())
 
     def _lines(self) -> dict:
@@ -310,6 +315,8 @@ class Mission:
                       dt=m.time_step_s, segments=self.segments(), n_steps=m.n_steps(), y_trim=y_trim,
                       limits=self.limits, trim_seconds=trim_seconds, prepare_seconds=time.perf_counter() - t0)
         setup.commands = setup.command_generator()
+        if getattr(self.controller, "kind", None) == "python":  # flown sample by sample (control.python_law)
+            setup.python_law = self.controller
         from ..control.sensors import Sensors
         setup.sensors = Sensors.of(c)
         setup.timing = self.timing()
@@ -389,6 +396,8 @@ class Setup:
     sensors: object = None        # control.sensors.Sensors: the measurement errors (None: the true state)
     timing: object = None         # control.timing.Timing: the delay lines' per-step inputs (None: no lines)
     events: object = None         # flight.events.Schedule: the events' per-step input (None: no events)
+    #: control.python_law.PythonController: a kind python law, called at its samples (None: compiled)
+    python_law: object = None
     commands: object = None       # control.commands.Commands
     warnings: list = field(default_factory=list)
 
@@ -453,10 +462,17 @@ def _resolve_controller(controller, mission):
     if controller == "robust":
         from ..control import robust
         return robust.controller()
-    if isinstance(controller, interface.Controller):
+    from ..control.python_law import PythonController
+    if isinstance(controller, (interface.Controller, PythonController)):
         return controller
     raise ConfigError(f"{mission.source}: with_controller: expected a twinlift.control.interface.Controller, "
-                      f"'lqr', 'robust' or 'paper', got {controller!r}")
+                      f"a twinlift.control.PythonController, 'lqr', 'robust' or 'paper', got {controller!r}")
+
+
+def _compiled_law(controller):
+    """The law compiled into the step: the controller itself, or for kind python the law
+    that holds its controls (control.python_law.held_controller)."""
+    return getattr(controller, "compiled", controller)
 
 
 def _ground_law_check(mission, ctl) -> None:
@@ -491,6 +507,9 @@ def _file_controller(mission):
             return robust.controller(c.parameters)
         base = Path(mission.source).parent if not mission.source.startswith("<") else Path.cwd()
         law, path = interface.load_law(c.law, base)
+        if c.kind == "python":
+            from ..control.python_law import PythonController
+            return PythonController(law, parameters=c.parameters, origin=c.law)
         return interface.Controller(law, kind="custom", parameters=c.parameters, origin=c.law,
                                     source=path.read_bytes() if path.is_file() else None)
     except ConfigError as exc:

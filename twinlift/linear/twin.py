@@ -661,6 +661,10 @@ def linearize_step(setup, basis: str = "coordinates") -> StepLinearization:
     trim, with the lagged control u_prev as a state (module docstring of StepLinearization).
     Input d: the blade angles added to the law's control (the plant and the next step's
     u_prev see them), as the "outer" loop of linearize does."""
+    if getattr(setup, "python_law", None) is not None:
+        from ..errors import ConfigError
+        raise ConfigError(f"linearize_step: mission.controller.kind python ({setup.python_law.origin}) is a Python "
+                          "function, not an expression of the step: it cannot be linearized here")
     op = operating_point(setup)
     st = setup.stepper
     if st.structure.plant.drive:
