@@ -218,3 +218,29 @@ def test_with_sensors_and_delays_it_sees_what_the_compiled_law_sees(lift10):
     quiet = lift10.with_overrides({"mission.controller.delay_s": 2 * dt}).with_controller(
         PythonController(python_paper_law.control)).run()
     assert np.abs(quiet.series["T1"].to_numpy() - run.series["T1"].to_numpy()).max() > 1.0
+
+
+@pytest.mark.slow
+def test_a_sample_held_across_flys_chunks(lift10):
+    """At 2.5 Hz a sample holds 32 steps and fly's chunks are 400 (400 = 12 x 32 + 16): the
+    held controls carry across the chunk boundary (they are not the law's parameters'
+    defaults there) and the series is the compiled law's at 2.5 Hz, as above."""
+    from twinlift.control import PythonController
+    from twinlift.control.interface import Controller
+    m = lift10.with_overrides({"mission.controller.rate_hz": 2.5})
+    ref = m.with_controller(Controller(paper_law.build)).run()
+    run = m.with_controller(PythonController(python_paper_law.control)).run()
+    assert ref.complete and run.complete and run.setup.stepper.chunk % 32 != 0
+    cols = [c for c in ref.series.columns if not c.startswith(("out_", "sas_", "sat_", "v_"))]
+    A, B = ref.series[cols].to_numpy(), run.series[cols].to_numpy()
+    err = np.abs(A - B).max(axis=0) / np.maximum(np.ptp(A, axis=0), 1.0)
+    assert err.max() < 1e-9, (cols[int(np.argmax(err))], err.max())   # measured: 7e-11 (theta3)
+    # what the step's law part output at every step (u_trim + sas_ + out_, the held controls,
+    # rebuilt from the series as tests/test_timing.py does) is what the plant got: the held
+    # controls at every step, the 16 steps after the boundary at 400 too (the plant's input
+    # alone would not show it: the delay line holds it between samples)
+    s = run.series
+    free = s[[f"sat_{n}" for n in U]].to_numpy() == 0          # where the step did not clip it
+    law = (np.degrees(run.setup.trim.u)[None, :] + s[[f"sas_{n}" for n in U]].to_numpy()
+           + s[[f"out_{n}" for n in U]].to_numpy())
+    assert free[400:416].all() and np.abs(law - s[U].to_numpy())[free].max() < 1e-9

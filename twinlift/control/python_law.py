@@ -4,7 +4,7 @@ that cannot be written with CasADi symbols (issue 28), called at the controller'
 The user's function ``control(c)`` gets a :class:`Signals` ``c`` of numpy numbers by name
 (internal units: ft, ft/s, rad, rad/s, s) and returns the eight blade angles by name
 (signals.CONTROLS, rad), or ``{"u": 8 numbers}``; optionally ``"v"`` (14 numbers, recorded as
-the series' v columns). It is called at the samples of mission.controller.rate_hz (every
+the step's output v, as a custom law's). It is called at the samples of mission.controller.rate_hz (every
 ``step rate / rate_hz`` steps from step 0; without rate_hz every step) and its controls are
 held until the next sample (sample and hold, twinlift.control.timing).
 
@@ -51,7 +51,7 @@ from .interface import Controller
 def held(c):
     """The compiled law of kind python: its controls are its parameters ``u_held`` (the eight
     blade angles, rad; written before each sample's steps by flight.sampled.SampledFlight) and ``v_held``
-    (the series' v)."""
+    (the step's output v)."""
     return {"u": c.parameter("u_held", 0.0, (signals.NU,)), "v": c.parameter("v_held", 0.0, (signals.NY,))}
 
 
