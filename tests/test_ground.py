@@ -234,6 +234,16 @@ def test_lqr_is_refused_on_the_ground_in_one_line_and_a_custom_law_must_read_the
                                           r"ground phases .* got lqr") as exc:
         m.with_controller("lqr").prepare()
     assert "\n" not in str(exc.value)
+    # kind python: its function is not given the phase signal (the file and the Python route)
+    d["mission"]["controller"] = {"kind": "python", "law": "custom_law.py:build", "rate_hz": 20}
+    with pytest.raises(ConfigError, match=r"^pickup_setdown.yaml: trim.load_on_ground: expected "
+                                          r"mission.controller.kind: paper, robust or custom .* got python") as exc:
+        Mission.from_dict(d, "pickup_setdown.yaml", base_dir=EX)
+    from twinlift.control import PythonController
+    with pytest.raises(ConfigError, match=r"^pickup_setdown.yaml: trim.load_on_ground: expected a law with "
+                                          r"ground phases .* got python") as exc:
+        m.with_controller(PythonController(lambda c: {}, parameters={})).prepare()
+    assert "\n" not in str(exc.value)
 
     def blind(c):                       # the SAS alone: never looks at the phase
         return {"u": c.u_sas.vector}

@@ -916,6 +916,10 @@ def _ground_checks(cfg: "MissionFile") -> None:
             raise At(("trim", "load_on_ground"), "expected mission.controller.kind: paper, robust or custom with "
                      "load_on_ground: true, got lqr (designed about one airborne trim with the load hanging on taut "
                      "cables: it has no ground phases, docs/controllers.md)")
+        if cfg.mission.controller.kind == "python":
+            raise At(("trim", "load_on_ground"), "expected mission.controller.kind: paper, robust or custom with "
+                     "load_on_ground: true, got python (its function is not given the bridle's carried fraction: "
+                     "it has no ground phases, docs/controllers.md)")
         if t.airspeed_kt != 0 or cfg.atmosphere.wind.speed_kt != 0:
             raise At(("trim", "load_on_ground"), "expected still air at rest (trim.airspeed_kt: 0, no "
                      "atmosphere.wind) with load_on_ground: true (the ground trim is a hover)")

@@ -485,6 +485,10 @@ def _ground_law_check(mission, ctl) -> None:
         raise ConfigError(f"{mission.source}: trim.load_on_ground: expected a law with ground phases (paper, "
                           "robust or custom), got lqr (designed about one airborne trim with the load hanging on "
                           "taut cables: it has no ground phases, docs/controllers.md)")
+    if ctl.kind == "python":
+        raise ConfigError(f"{mission.source}: trim.load_on_ground: expected a law with ground phases (paper, "
+                          "robust or custom), got python (its function is not given the bridle's carried fraction: "
+                          "it has no ground phases, docs/controllers.md)")
     if not ctl.reads_carried:
         raise ConfigError(f"{mission.source}: trim.load_on_ground: the law {ctl.origin} does not read c.carried "
                           "(the bridle's carried fraction, the ground phases' signal): expected a law with ground "
