@@ -90,17 +90,19 @@ def _run(args) -> int:
                 try:
                     run = mission.run(progress=None if args.quiet else ProgressBar(), stop=sig.stop, sinks=sinks,
                                       path=args.path, setup=setup)
+                    run.summary["wall_time_s"]["total"] = time.perf_counter() - t_start
+                    # the CSV's child may still be formatting: the other files are written
+                    # meanwhile, and the folder is committed only once it has finished
+                    written = [w.path.name for w in sinks]
+                    names = run.write_files(out, o.formats, o.figures and not args.no_figures,
+                                            args.figure_format or o.figure_format, args.dpi or o.dpi, written,
+                                            view=args.view)
                     for w in sinks:
                         w.close()
-                        written.append(w.path.name)
                 except BaseException:
                     for w in sinks:
                         w.abort()
                     raise
-                run.summary["wall_time_s"]["total"] = time.perf_counter() - t_start
-                names = run.write_files(out, o.formats, o.figures and not args.no_figures,
-                                        args.figure_format or o.figure_format, args.dpi or o.dpi, written,
-                                        view=args.view)
                 out.commit(names)
         except Interrupted as exc:
             raise Interrupted(f"{exc} before flying (in the trim or set-up); nothing written, the output "

@@ -26,6 +26,7 @@ import json
 import math
 import os
 import signal
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -357,8 +358,10 @@ class CsvWriter:
     mission, half a minute for an hour of flight), and it would run on the same core as the
     flight. So by default a child process formats and writes, fed one block at a time
     through a pipe: it works while the flight computes the next chunk (the pipe holds about
-    one block, so memory stays bounded), and close() waits for it. The file is the same,
-    byte for byte. background=False (or TWINLIFT_CSV_PROCESS=0) writes in this process; so
+    one block), and close() waits for it. A thread of this process sends the blocks, so
+    the flight never waits for the child's formatting (the blocks queue in memory: the run
+    holds its whole series anyway) and the child can still be formatting while the run's
+    other files are written, until close(). The file is the same, byte for byte. background=False (or TWINLIFT_CSV_PROCESS=0) writes in this process; so
     does a writer whose child cannot be started. Errors become OutputError. select: a
     Selection of the rows (the stream's) and columns written (names: the stream's
     columns then); None: all of them.
@@ -388,6 +391,10 @@ class CsvWriter:
                 self._proc.start()
                 child.close()
                 self.fh = None
+                self._queue, self._send_error = [], None
+                self._ready = threading.Condition()
+                self._sender = threading.Thread(target=self._send_loop, name="twinlift-csv-send", daemon=True)
+                self._sender.start()
             except (OSError, ValueError, RuntimeError, ImportError) as exc:
                 if isinstance(exc, OSError) and exc.errno is not None and exc.errno not in (11, 12, 24):
                     raise OutputError(f"{self.path}: cannot write it ({os_cause(exc)})") from None
@@ -399,6 +406,34 @@ class CsvWriter:
             block = self.select.rows(block)
         self._put(block)
 
+    def _send_loop(self) -> None:
+        """The sender thread: the queued blocks to the child, in order, until None (the end)
+        or a failure (kept for the next write or close to report)."""
+        while True:
+            with self._ready:
+                while not self._queue:
+                    self._ready.wait()
+                item = self._queue.pop(0)
+            if item is None:
+                return
+            if self._send_error is None:
+                try:
+                    self._conn.send(item)
+                except (OSError, ValueError) as exc:
+                    self._send_error = exc
+
+    def _enqueue(self, item) -> None:
+        with self._ready:
+            self._queue.append(item)
+            self._ready.notify()
+
+    def _stop_sender(self) -> None:
+        """End the sender thread after what is queued (its last failure stays in _send_error)."""
+        sender, self._sender = getattr(self, "_sender", None), None
+        if sender is not None:
+            self._enqueue(None)
+            sender.join()
+
     def _put(self, block: np.ndarray) -> None:
         if not block.shape[0]:
             return
@@ -406,8 +441,11 @@ class CsvWriter:
             if self._proc is None:
                 self.fh.write(_format_block(block))
             else:
-                self._conn.send(np.ascontiguousarray(block, dtype=block.dtype if block.dtype == np.float32
-                                                     else float))
+                if self._send_error is not None:
+                    raise self._send_error
+                # a copy: the caller may reuse its array once write() returns
+                self._enqueue(np.array(block, dtype=block.dtype if block.dtype == np.float32 else float,
+                                       order="C", copy=True))
         except OSError as exc:  # the child stopped: its reason, if it gave one
             why = self._child_status(exc) if self._proc is not None else os_cause(exc)
             raise OutputError(f"{self.path}: writing failed ({why})") from None
@@ -432,6 +470,11 @@ class CsvWriter:
                 self.fh.close()
             else:
                 status, info = None, "the writer process stopped without a word"
+                self._stop_sender()
+                if self._send_error is not None:  # the child stopped: its reason, if it gave one
+                    why = self._child_status(self._send_error)
+                    self.abort()
+                    raise OutputError(f"{self.path}: writing failed ({why})")
                 try:
                     self._conn.send(None)
                     status, info = self._conn.recv()
@@ -460,6 +503,10 @@ class CsvWriter:
                 if self._proc.is_alive():
                     self._proc.kill()  # SIGKILL: the child ignores SIGINT and SIGTERM
                 self._proc.join()
+                if self._sender is not None:  # its send fails on the dead child's pipe, or it is idle
+                    with self._ready:
+                        self._queue.clear()
+                    self._stop_sender()
                 try:
                     self._conn.close()
                 except OSError:
