@@ -310,13 +310,13 @@ def benchmark_block(parts=("paper", "e2e", "cold", "campaign", "sample_map")) ->
                     f"({p['end_time_s'] / p['flight_fused_s']:.0f} x real time, {p['steps_per_s']:,.0f} steps/s); step by step "
                     f"{p['flight_steps_s']:.2f} s ({p['flight_steps_s'] / p['flight_fused_s']:.1f} x) |")
         rows.append(f"| trim + prepare + first flight, fresh process, warm cache | {p['first_flight_total_s']:.2f} s "
-                    f"(of it trim + prepare {p['prepare_s']:.2f} s; the import before it {p['import_s']:.2f} s) |")
+                    f"(of it trim + prepare {p['prepare_s']:.2f} s) |")
     e = R.get("e2e") or {} if "e2e" in parts else {}
-    for key, tag in (("no_figures", "--no-figures"), ("figures", "with the 8 figures")):
+    for key, tag in (("no_figures", "--no-figures`"), ("figures", "`, with the 8 figures")):
         r = e.get(key)
         if not r:
             continue
-        rows.append(f"| `twinlift-sim examples/paper_mission.yaml {tag}`, warm | {r['wall_s']:.2f} s, "
+        rows.append(f"| `twinlift-sim examples/paper_mission.yaml{' ' if tag.startswith('-') else ''}{tag}, warm | {r['wall_s']:.2f} s, "
                     f"{r['over_physics']:.1f} x its own trim + prepare + flight ({r['trim_prepare_flight_s']:.2f} s), "
                     f"peak {r['rss_mb']:.0f} MB |")
         if "against_wall_s" in r:
