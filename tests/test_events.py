@@ -134,6 +134,7 @@ def test_release_the_load_falls_freely():
     np.testing.assert_allclose(acc["y4"], s.ay4_aero.values[k], atol=2e-4)
 
 
+@pytest.mark.slow  # compiles the elastic step with events and flies the example (about 12 s fresh); the fast tier keeps the engine failure on the shared runs and the schedule
 def test_cable_break_example_stops_named_with_finite_series():
     run = Mission.from_yaml(ROOT / "examples" / "cable_break.yaml").run()
     st = run.summary["stopped"]

@@ -268,6 +268,7 @@ def ground_folder(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow  # the ground's step compiled and a pick-up flown (about 13 s fresh, with the two tests below); the fast tier keeps the contact, the friction, the phases and the refusals
 def test_the_replay_has_the_phase_and_the_events(ground_folder):
     """The page's data carry the phase of each frame (the series' column at the step at or
     before it), the phase names and the events; the ground is drawn at system.ground's height."""
@@ -283,6 +284,7 @@ def test_the_replay_has_the_phase_and_the_events(ground_folder):
     assert "contact_N" in [c["key"] for c in data["channels"]]
 
 
+@pytest.mark.slow  # flies the ground's pick-up (ground_folder, above)
 @pytest.mark.browser
 def test_the_replay_page_names_the_phase(browser, ground_folder, tmp_path):
     from test_view import Opened
@@ -301,6 +303,7 @@ def test_the_replay_page_names_the_phase(browser, ground_folder, tmp_path):
         o.close()
 
 
+@pytest.mark.slow  # flies the ground's step (compiled with the replay's pick-up above)
 def test_unequal_helicopters_pick_up_with_the_power_checked_per_helicopter():
     """Helicopter 2 lighter (m2 430 slug, 13,835 lb, against 16,400) and on a heavier,
     stiffer cable (k2 1.5 k1; the model's cables are massless: a heavier cable is its

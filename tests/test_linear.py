@@ -461,6 +461,7 @@ def test_the_dynamic_rotor_continuous_loop_has_the_steps_unstable_pitch_pair(dyn
 
 
 
+@pytest.mark.slow  # flies the dynamic rotor (about 5 s); the fast tier keeps the linear model's checks
 def test_a_faster_pitch_rate_loop_makes_the_paper_controller_fly_the_dynamic_rotor():
     """The remedy of docs/uh60.md 11.7 (examples/paper_mission_dynamic_rotor.yaml): Table 3's
     gains with the pitch attitudes' K_D at 20 /s instead of 4 /s. The continuous outer loop

@@ -66,8 +66,9 @@ def results(tmp_path_factory):
 
 # ---------------------------------------------------------------- 1. view into a run's files
 
-@pytest.mark.parametrize("name", ["summary.json", "timeseries.csv", "trim.json", "timeseries.parquet",
-                                  ".twinlift-files.json", "notes.txt"])
+@pytest.mark.parametrize("name", [  # two names in the fast tier, the rest in the slow one (2 s each)
+    "summary.json", "timeseries.csv", *(pytest.param(n, marks=pytest.mark.slow) for n in
+                                        ("trim.json", "timeseries.parquet", ".twinlift-files.json", "notes.txt"))])
 def test_1_view_never_writes_over_a_runs_files(results, name):
     before = snapshot(results)
     rc, out, err = tool("twinlift-view", results, "--out", results / name, cwd=results.parent)

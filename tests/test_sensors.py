@@ -75,6 +75,7 @@ def test_noise_is_reproducible_by_seed_and_changes_the_run(hover):
     assert float(np.hypot(s["x4"] - s["x4"].iloc[0], s["y4"] - s["y4"].iloc[0]).max()) < 1.0
 
 
+@pytest.mark.slow  # compiles a sensors variant with the delay line (about 11 s fresh); the fast tier keeps the noise's reproducibility
 def test_the_series_adds_the_measured_state_when_sensors_are_on(hover):
     """With mission.sensors the series keeps the true state and adds measured_<state> (its
     state's unit), the state the law saw: Eq. 50's outputs of the measured columns are the

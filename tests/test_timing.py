@@ -37,6 +37,7 @@ def _law_and_plant(run):
     return law, s[names].to_numpy() * d2r
 
 
+@pytest.mark.slow  # an identity check that compiles its own variant (about 12 s fresh); the fast tier keeps the delay's shift
 def test_rate_equal_to_the_step_rate_and_no_delay_fly_the_plain_run(lift, plain):
     """rate_hz = 1 / time_step_s and delay_s 0: a line of length 0 sampling every step, the
     run is the one without the setting bit for bit (another compiled step)."""
