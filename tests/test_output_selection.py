@@ -52,10 +52,12 @@ def test_the_files_hold_every_kth_row_and_the_last(short_run, tmp_path):
     assert df.attrs["units"]["T1"] == "lb"
 
 
-def test_a_stream_in_chunks_of_any_size_writes_what_the_whole_series_selects(tmp_path):
+@pytest.mark.parametrize("background", [False, True])
+def test_a_stream_in_chunks_of_any_size_writes_what_the_whole_series_selects(tmp_path, background):
     """The CSV writer sees the flight chunk by chunk: its selection of a stream must be the
     selection of the whole (the grid counts rows across chunks; a held last row is written
-    at close and dropped when a row follows)."""
+    at close and dropped when a row follows; an empty block keeps it held). background: the
+    child process fed by the sender thread, as twinlift-sim writes."""
     from twinlift.io import results
     names = results.columns()
     rng = np.random.default_rng(3)
@@ -63,9 +65,9 @@ def test_a_stream_in_chunks_of_any_size_writes_what_the_whole_series_selects(tmp
     data[:, 0] = np.arange(203) * 0.0125
     for stride in (1, 3, 8, 203, 500):
         sel = results.Selection(names, ("t", "x4", "T3"), stride)
-        w = results.CsvWriter(tmp_path / f"s{stride}.csv", background=False, select=sel)
+        w = results.CsvWriter(tmp_path / f"s{stride}.csv", background=background, select=sel)
         start = 0
-        for size in (1, 7, 8, 0, 50, 1, 64, 72):   # sums to 203
+        for size in (1, 7, 8, 0, 50, 1, 64, 72, 0):   # sums to 203, an empty block last
             w.write(data[start:start + size])
             start += size
         assert start == 203
@@ -187,3 +189,44 @@ def test_figures_drawn_by_two_processes_are_the_same_files(short_run, tmp_path):
         assert (tmp_path / "p1" / name).read_bytes() == (tmp_path / "p2" / name).read_bytes(), name
     with pytest.raises(OutputError, match="writing the figure failed"):
         plots.save_paper_figures(series, tmp_path / "missing", "png", 60, processes=2)
+
+
+def test_units_of_any_subset_of_the_columns():
+    """output.columns may keep a later column of an optional group alone (phase, P_avail_1,
+    cable_intact_3, measured_r4): its unit is the full series', and nothing else is named."""
+    from twinlift.io import results
+    full = results.column_units(True, True, True, True)
+    for name in ("phase", "P_avail_1", "cable_intact_3", "measured_r4"):
+        assert results.units_of(["t", name]) == {"t": full["t"], name: full[name]}
+    assert results.units_of(results.columns()) == results.column_units()
+
+
+def test_a_csv_whose_sender_fails_is_an_output_error_and_no_file(tmp_path, monkeypatch):
+    """A failure while the sender thread hands a block to the writer process (here a
+    MemoryError on the second block) is reported as one OutputError, and the partial file
+    is removed: a CSV cut short is never reported as written."""
+    from twinlift.errors import OutputError
+    from twinlift.io import results
+    names = results.columns()
+    data = np.zeros((40, len(names)))
+    w = results.CsvWriter(tmp_path / "c.csv", background=True)
+    real, calls = w._conn.send, []
+
+    def send(obj):
+        calls.append(obj)
+        if len(calls) == 2:
+            raise MemoryError("test")
+        return real(obj)
+
+    monkeypatch.setattr(w._conn, "send", send)
+    with pytest.raises(OutputError, match=r"c.csv: writing failed") as exc:
+        try:
+            for k in range(4):
+                w.write(data[10 * k:10 * k + 10])
+            w.close()
+        except BaseException:
+            w.abort()            # as twinlift-sim does on any failure while writing
+            raise
+    assert "\n" not in str(exc.value) and "MemoryError" in str(exc.value)
+    assert not (tmp_path / "c.csv").exists()
+    assert w._proc is None and w._sender is None   # the writer process and the thread are gone

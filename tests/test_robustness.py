@@ -310,6 +310,13 @@ def test_6_a_trim_that_needs_a_slack_cable_is_refused():
 
 # ---------------------------------------------------------------- 7. an interrupt during a cold compile
 
+def _cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")[:200]
+    except OSError:
+        return "(gone)"
+
+
 def _processes_with_env(marker: str) -> list[int]:
     pids = []
     for d in Path("/proc").iterdir():
@@ -337,8 +344,15 @@ def test_7_an_interrupted_cold_compile_leaves_no_compiler_and_no_files(tmp_path,
     proc.send_signal(sig)  # to the Python process only: the compilers are not told
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == (130 if sig == signal.SIGINT else 143), err
-    time.sleep(0.5)
-    assert _processes_with_env(marker) == []  # no cc1 or as left running
+    # no cc1 or as left running: the killed compilers may take a moment to go on a loaded
+    # machine (CI runs two test workers beside them), a process left running stays
+    left = _processes_with_env(marker)
+    for _ in range(50):
+        if not left:
+            break
+        time.sleep(0.2)
+        left = _processes_with_env(marker)
+    assert left == [], [(pid, _cmdline(pid)) for pid in left]
     assert list(tmpdir.iterdir()) == []       # and no assembler file
     assert not [p for p in cache.rglob("*") if p.name.startswith(".build")]
 

@@ -92,9 +92,14 @@ def _run(args) -> int:
                                       path=args.path, setup=setup)
                     run.summary["wall_time_s"]["total"] = time.perf_counter() - t_start
                     # the CSV's child may still be formatting: the other files are written
-                    # meanwhile, and the folder is committed only once it has finished
+                    # meanwhile, and the folder is committed only once it has finished; the
+                    # figures fork a child, so the CSV's sender thread ends before them
+                    figures = o.figures and not args.no_figures
+                    if figures:
+                        for w in sinks:
+                            w.drain()
                     written = [w.path.name for w in sinks]
-                    names = run.write_files(out, o.formats, o.figures and not args.no_figures,
+                    names = run.write_files(out, o.formats, figures,
                                             args.figure_format or o.figure_format, args.dpi or o.dpi, written,
                                             view=args.view)
                     for w in sinks:

@@ -129,10 +129,10 @@ def column_units(drive: bool = False, measured: bool = False, events: bool = Fal
 
 
 def units_of(names) -> dict:
-    """column_units of a series with these column names."""
+    """column_units of a series with these column names (any subset: output.columns may
+    keep a later column of an optional group alone)."""
     names = set(names)
-    return column_units(DRIVE_COLS[0] in names, MEASURED_COLS[0] in names, EVENT_COLS[0] in names,
-                        GROUND_COLS[0] in names)
+    return {k: v for k, v in column_units(True, True, True, True).items() if k in names}
 
 
 def expand_columns(items, drive: bool = False, measured: bool = False, where: str = "output.columns",
@@ -203,13 +203,13 @@ class Selection:
     def rows(self, block: np.ndarray) -> np.ndarray:
         """The rows and columns of the next block of the stream that are written now."""
         n = block.shape[0]
-        if self.stride == 1:
+        if self.stride == 1 or n == 0:  # an empty block keeps what is held back
             self._seen += n
-            return self._cast(block)
+            return self._cast(block[:0] if n == 0 else block)
         k = np.arange(self._seen, self._seen + n)
         self._seen += n
         keep = k % self.stride == 0
-        self._held = None if n == 0 or keep[-1] else block[-1:].copy()
+        self._held = None if keep[-1] else block[-1:].copy()
         return self._cast(block[keep])
 
     def finish(self) -> np.ndarray:
@@ -406,33 +406,47 @@ class CsvWriter:
             block = self.select.rows(block)
         self._put(block)
 
+    #: blocks queued for the sender at most (about 0.5 MB each for the paper's mission): a
+    #: writer further behind makes write() wait, so memory stays bounded
+    MAX_QUEUED = 64
+
     def _send_loop(self) -> None:
-        """The sender thread: the queued blocks to the child, in order, until None (the end)
-        or a failure (kept for the next write or close to report)."""
+        """The sender thread: the queued blocks to the child, in order, until None (the end);
+        a failure is kept for the next write or close to report (the rest is dropped)."""
         while True:
             with self._ready:
                 while not self._queue:
                     self._ready.wait()
                 item = self._queue.pop(0)
+                self._ready.notify_all()
             if item is None:
                 return
             if self._send_error is None:
                 try:
                     self._conn.send(item)
-                except (OSError, ValueError) as exc:
-                    self._send_error = exc
+                except BaseException as exc:  # noqa: BLE001 - any failure ends the file: reported
+                    self._send_error = exc if isinstance(exc, OSError) else OSError(f"{type(exc).__name__}: {exc}")
 
     def _enqueue(self, item) -> None:
         with self._ready:
+            while item is not None and len(self._queue) >= self.MAX_QUEUED and self._sender.is_alive():
+                self._ready.wait(1.0)
             self._queue.append(item)
-            self._ready.notify()
+            self._ready.notify_all()
 
-    def _stop_sender(self) -> None:
-        """End the sender thread after what is queued (its last failure stays in _send_error)."""
-        sender, self._sender = getattr(self, "_sender", None), None
+    def drain(self) -> None:
+        """Wait until every block written so far has been handed to the child and end the
+        sender thread (before this process forks, e.g. for the figures); the child may still
+        be formatting. Later writes are sent directly."""
+        sender = getattr(self, "_sender", None)
         if sender is not None:
             self._enqueue(None)
             sender.join()
+            self._sender = None
+
+    def _stop_sender(self) -> None:
+        """End the sender thread after what is queued (its last failure stays in _send_error)."""
+        self.drain()
 
     def _put(self, block: np.ndarray) -> None:
         if not block.shape[0]:
@@ -443,9 +457,12 @@ class CsvWriter:
             else:
                 if self._send_error is not None:
                     raise self._send_error
-                # a copy: the caller may reuse its array once write() returns
-                self._enqueue(np.array(block, dtype=block.dtype if block.dtype == np.float32 else float,
-                                       order="C", copy=True))
+                block = np.array(block, dtype=block.dtype if block.dtype == np.float32 else float, order="C",
+                                 copy=True)  # a copy: the caller may reuse its array once write() returns
+                if self._sender is None:  # drained: sent here
+                    self._conn.send(block)
+                else:
+                    self._enqueue(block)
         except OSError as exc:  # the child stopped: its reason, if it gave one
             why = self._child_status(exc) if self._proc is not None else os_cause(exc)
             raise OutputError(f"{self.path}: writing failed ({why})") from None
@@ -485,6 +502,12 @@ class CsvWriter:
                 self._proc = None
                 if status != "ok":
                     raise OutputError(f"{self.path}: writing failed ({info})")
+                if info != self.rows:  # every row written reached the file, or it does not count
+                    raise OutputError(f"{self.path}: writing failed (the writer process wrote {info} of "
+                                      f"{self.rows} rows)")
+        except OutputError:
+            self.abort()
+            raise
         except OSError as exc:
             self.abort()
             raise OutputError(f"{self.path}: writing failed ({os_cause(exc)})") from None
@@ -503,7 +526,8 @@ class CsvWriter:
                 if self._proc.is_alive():
                     self._proc.kill()  # SIGKILL: the child ignores SIGINT and SIGTERM
                 self._proc.join()
-                if self._sender is not None:  # its send fails on the dead child's pipe, or it is idle
+                sender = getattr(self, "_sender", None)
+                if sender is not None:  # its send fails on the dead child's pipe, or it is idle
                     with self._ready:
                         self._queue.clear()
                     self._stop_sender()
@@ -603,5 +627,5 @@ def read_series(folder):
         df = pd.read_csv(csv_path)
     else:
         raise FileNotFoundError(f"{folder}: no timeseries.parquet or timeseries.csv")
-    df.attrs["units"] = {k: v for k, v in column_units(True, True, True).items() if k in df.columns}
+    df.attrs["units"] = units_of(df.columns)
     return df
