@@ -252,9 +252,6 @@ CASES = [
     ("ground-slack-alone", "trim: {cable_slack_ft: 2}\n", [],
      f"{F}: trim.cable_slack_ft: expected trim.load_on_ground: true with cable_slack_ft (the slack of a load "
      "resting on the ground), got load_on_ground: false"),
-    ("ground-slack-default-alone", "trim: {cable_slack_ft: 1}\n", [],   # the default's value, given, is still refused
-     f"{F}: trim.cable_slack_ft: expected trim.load_on_ground: true with cable_slack_ft (the slack of a load "
-     "resting on the ground), got load_on_ground: false"),
     ("ground-contact-name", "system: {ground: {contact: {stifness: 1000}}}\n", [],
      f"{F}: system.ground.contact.stifness: unknown name (did you mean 'stiffness'?); the names are those of "
      "twinlift/aero/data/ground.yaml (but height: system.ground.height_ft)"),

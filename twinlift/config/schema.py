@@ -923,7 +923,8 @@ def _ground_checks(cfg: "MissionFile") -> None:
         if t.airspeed_kt != 0 or cfg.atmosphere.wind.speed_kt != 0:
             raise At(("trim", "load_on_ground"), "expected still air at rest (trim.airspeed_kt: 0, no "
                      "atmosphere.wind) with load_on_ground: true (the ground trim is a hover)")
-    elif "cable_slack_ft" in t.model_fields_set:
+    elif t.cable_slack_ft != 1.0 and "cable_slack_ft" in t.model_fields_set:
+        # (the default's value given is accepted: a resolved mission, e.g. summary.json's, names every key)
         raise At(("trim", "cable_slack_ft"), "expected trim.load_on_ground: true with cable_slack_ft (the slack "
                  "of a load resting on the ground), got load_on_ground: false")
     elif s.ground is not None:
