@@ -304,14 +304,17 @@ def benchmark_block(parts=("paper", "e2e", "cold", "campaign", "sample_map")) ->
             f"{load[0]:.1f}, {load[1]:.1f}, {load[2]:.1f} at the start, {load_end[0]:.1f} at the end "
             "(a load above the 2 cores means other work shared them: read the ratios).", "",
             "| figure | value |", "|---|---|"]
-    p = R.get("paper") or {} if "paper" in parts else {}
+    def part(name):  # the JSON's section, if this block shows it
+        return (R.get(name) or {}) if name in parts else {}
+
+    p = part("paper")
     if p.get("flight_fused_s"):
         rows.append(f"| the flight of the paper's mission ({p['end_time_s']:.0f} s), fused chunks | {p['flight_fused_s']:.3f} s "
                     f"({p['end_time_s'] / p['flight_fused_s']:.0f} x real time, {p['steps_per_s']:,.0f} steps/s); step by step "
                     f"{p['flight_steps_s']:.2f} s ({p['flight_steps_s'] / p['flight_fused_s']:.1f} x) |")
         rows.append(f"| trim + prepare + first flight, fresh process, warm cache | {p['first_flight_total_s']:.2f} s "
                     f"(of it trim + prepare {p['prepare_s']:.2f} s) |")
-    e = R.get("e2e") or {} if "e2e" in parts else {}
+    e = part("e2e")
     for key, tag in (("no_figures", "--no-figures`"), ("figures", "`, with the 8 figures")):
         r = e.get(key)
         if not r:
@@ -322,13 +325,13 @@ def benchmark_block(parts=("paper", "e2e", "cold", "campaign", "sample_map")) ->
         if "against_wall_s" in r:
             rows.append(f"| the same on {Path(r['against']).name}'s checkout, interleaved | {r['against_wall_s']:.2f} s: "
                         f"this is {r['speedup']:.2f} x faster (median of pairs {r['speedup_median_pairs']:.2f}) |")
-    k = R.get("cold") or {} if "cold" in parts else {}
+    k = part("cold")
     if k.get("wall_s"):
         rows.append(f"| `twinlift-sim examples/paper_mission.yaml`, cold (empty compile cache, tiered) | "
                     f"{k['wall_s']:.2f} s (trim + -O0 compile {k['prepare_s']:.2f} s, flight {k['tier0_flight_s']:.2f} s); "
                     f"the -O1 library ready {k['background_ready_s']:.1f} s after; {k['wall_s'] / k['warm_wall_s']:.1f} x "
                     f"the warm run ({k['warm_wall_s']:.2f} s); untiered {k['untiered_wall_s']:.1f} s |")
-    c = R.get("campaign") or {} if "campaign" in parts else {}
+    c = part("campaign")
     if c.get("workers"):
         rows.append(f"| one sample alone (`Mission(...).run()`, new m4) | {c['single_sample_s']:.2f} s "
                     f"(flight {c['single_flight_s']:.2f} s) |")
@@ -341,7 +344,7 @@ def benchmark_block(parts=("paper", "e2e", "cold", "campaign", "sample_map")) ->
             cl = c.get("load_avg") or [float("nan")]
             rows.append(f"| 2 workers against 1, cluster start included | {c['speedup_wall']:.2f} x "
                         f"(samples/min {c['speedup']:.2f} x; load average {cl[0]:.1f} after it) |")
-    sm = R.get("sample_map") or {} if "sample_map" in parts else {}
+    sm = part("sample_map")
     if sm.get("one_per_call_s"):
         rows.append(f"| {sm['samples']} samples flown one per compiled call, against all in one call per chunk "
                     f"(the chunk mapped over samples) | {sm['one_per_call_s']:.2f} s against {sm['map_serial_s']:.2f} s "

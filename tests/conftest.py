@@ -56,3 +56,17 @@ def paper_run(paper_mission):
 def lift_mission():
     from twinlift import Mission
     return Mission.from_yaml(EX / "paper_mission.yaml", LIFT)
+
+
+@pytest.fixture(scope="session")
+def lift(lift_mission):
+    """The paper's mission shortened to its 10-s lift (LIFT): the controllers' and timing
+    tests' common mission."""
+    return lift_mission
+
+
+def max_series_diff(a, b) -> float:
+    """The largest absolute difference between two series (DataFrames) over their common columns."""
+    import numpy as np
+    cols = [c for c in a.columns if c in b.columns]
+    return max(float(np.nanmax(np.abs(a[c].to_numpy() - b[c].to_numpy()))) for c in cols)

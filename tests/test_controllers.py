@@ -10,21 +10,10 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import EX, LIFT, ROOT
+from conftest import EX, ROOT, max_series_diff
 
 sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(EX))
-
-
-def _max_diff(a, b) -> float:
-    cols = [c for c in a.columns if c in b.columns]
-    return max(float(np.nanmax(np.abs(a[c].to_numpy() - b[c].to_numpy()))) for c in cols)
-
-
-@pytest.fixture(scope="module")
-def lift():
-    from twinlift import Mission
-    return Mission.from_yaml(EX / "paper_mission.yaml", LIFT)
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +39,7 @@ def test_the_papers_law_written_through_the_interface_flies_the_papers_run(lift,
     from twinlift.control.interface import Controller
     run = lift.run(controller=Controller(paper_law.build))
     assert run.complete and run.setup.structure.controller is not None
-    assert _max_diff(run.series, lift_paper.series) <= 1e-9
+    assert max_series_diff(run.series, lift_paper.series) <= 1e-9
 
 
 @pytest.mark.slow  # 8 s: a second custom formulation of the paper's law; the fast tier keeps the interface's byte-identical paper run
@@ -67,11 +56,11 @@ def test_a_custom_law_with_own_states_and_parameters_at_the_papers_numbers_is_th
                                                        ybar_zeta=0.71, height_wn_rad_s=1.0, height_ki=0.1)
     assert law.layout()[1].names == ["height_integral"]
     run = lift.run(controller=law)
-    assert _max_diff(run.series, lift_paper.series) <= 1e-9
+    assert max_series_diff(run.series, lift_paper.series) <= 1e-9
     misses = len(compiled.LOG.misses)
     other = lift.run(controller=law.with_parameters(height_wn_rad_s=0.7))
     assert len(compiled.LOG.misses) == misses                       # a number is an input
-    assert other.complete and _max_diff(other.series, run.series) > 0.01
+    assert other.complete and max_series_diff(other.series, run.series) > 0.01
 
 
 def test_a_custom_law_from_a_mission_file_relative_to_it(tmp_path):

@@ -10,22 +10,11 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import EX, LIFT, ROOT
+from conftest import EX, ROOT, max_series_diff
 
 sys.path.insert(0, str(ROOT / "scripts"))
 
 DEG = np.pi / 180
-
-
-def _max_diff(a, b) -> float:
-    cols = [c for c in a.columns if c in b.columns]
-    return max(float(np.nanmax(np.abs(a[c].to_numpy() - b[c].to_numpy()))) for c in cols)
-
-
-@pytest.fixture(scope="module")
-def lift():
-    from twinlift import Mission
-    return Mission.from_yaml(EX / "paper_mission.yaml", LIFT)
 
 
 @pytest.mark.slow  # compiles kind robust's step (about 20 s fresh); the fast tier keeps its parameter checks
@@ -44,15 +33,15 @@ def test_robust_with_its_additions_off_is_the_papers_law_and_its_numbers_compile
     # with it dropped from the paper's gains too, both laws are the same
     paper0 = lift.with_overrides(["mission.gains={K_I: [0, 0, 0.1, 0.0005, 0.001, 0.1, 0, 0, 0, 0, 0, 0, 0, 0]}"]).run()
     run_off = off.run()
-    assert _max_diff(run_off.series, paper0.series) <= 1e-9
-    assert _max_diff(paper0.series, paper.series) > 0.0     # the pair's integral does act
+    assert max_series_diff(run_off.series, paper0.series) <= 1e-9
+    assert max_series_diff(paper0.series, paper.series) > 0.0     # the pair's integral does act
     misses = len(compiled.LOG.misses)
     on = robust.run()
     assert len(compiled.LOG.misses) == misses                    # a number is an input
-    assert on.complete and _max_diff(on.series, run_off.series) > 1e-4
+    assert on.complete and max_series_diff(on.series, run_off.series) > 1e-4
     other = robust.with_overrides(["mission.controller.parameters={dob_bandwidth_rad_s: 4.0, load_ki: 0.01}"]).run()
     assert len(compiled.LOG.misses) == misses
-    assert _max_diff(other.series, on.series) > 1e-6
+    assert max_series_diff(other.series, on.series) > 1e-6
 
 
 def test_robust_parameters_are_checked(lift):

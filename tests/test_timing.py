@@ -7,15 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import EX, LIFT
 
 U = [f"u_{n}" for n in ("theta0_1", "A1s_1", "B1s_1", "theta0TR_1", "theta0_2", "A1s_2", "B1s_2", "theta0TR_2")]
-
-
-@pytest.fixture(scope="module")
-def lift():
-    from twinlift import Mission
-    return Mission.from_yaml(EX / "paper_mission.yaml", LIFT)
 
 
 @pytest.fixture(scope="module")

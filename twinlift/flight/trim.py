@@ -260,13 +260,13 @@ def trim(structure: Structure, mb: dict, rho: float, load_position=(0.0, 0.0, 0.
     return _trim_steady(plant, mb, rho, load_position, psi_bar, limits, a, wind, velocity, psi_heli, base)
 
 
-def _trim_eq59(plant, mb, rho, load_position, psi_bar, guess, tol, limits, a) -> TwinTrim:
+def _solve_eq59(plant, name: str, pr, guess, limits, a):
+    """Eq. 59 solved by Newton (CasADi rootfinder `name`) for the parameters pr (_equations'
+    order): the unknowns y (attitudes, then controls), the residuals g, the state x, z, the
+    tensions T (lb), the controls u (rad) and the limits they are at (limit_report)."""
     G, out = _equations(plant)
-    solver = ca.rootfinder("twin_trim", "newton", G,
+    solver = ca.rootfinder(name, "newton", G,
                            {"abstol": 1e-10, "max_iter": 60, "error_on_fail": False, "show_eval_warnings": False})
-    p = mb_params.vector(mb, plant.cables)
-    pg = mb_params.vector(loaded_lengths(mb, plant.cables), plant.cables)
-    pr = np.r_[p, pg, a, rho, np.asarray(load_position, float), psi_bar]
     y0 = default_guess() if guess is None else np.asarray(guess, float)
     with np.errstate(all="ignore"):
         y = np.array(solver(y0, pr)).ravel()
@@ -274,7 +274,24 @@ def _trim_eq59(plant, mb, rho, load_position, psi_bar, guess, tol, limits, a) ->
         x, z, T = (np.array(v).ravel() for v in out(y, pr))
     u = y[4:]
     lo, hi = limits if limits is not None else uh60.control_limits(system.aero_tables(a)[0])
-    at_limits = limit_report(u, lo, hi, margin=1e-9)
+    return y, g, x, z, T, u, limit_report(u, lo, hi, margin=1e-9)
+
+
+def _solved_trim(plant, mb, a, rho, y, g, x, z, T, u, at_limits, **extra) -> TwinTrim:
+    """The TwinTrim of a converged Eq. 59 solve: its residual over all state derivatives and
+    the sticks (in) of its controls."""
+    xdot, _, _ = system.evaluate(plant, x, u, mb, a, rho, z=z)
+    P_heli = system.aero_tables(a)[0]
+    sticks = [_sticks(P_heli, u[4 * i:4 * i + 4], y[2 * i + 1]) for i in range(2)]
+    return TwinTrim(attitudes=y[:4], u=u, x=x, z=z, T=T, residual=float(np.abs(xdot).max()),
+                    residual_equations=float(np.abs(g).max()), sticks=sticks, limits_hit=at_limits, **extra)
+
+
+def _trim_eq59(plant, mb, rho, load_position, psi_bar, guess, tol, limits, a) -> TwinTrim:
+    p = mb_params.vector(mb, plant.cables)
+    pg = mb_params.vector(loaded_lengths(mb, plant.cables), plant.cables)
+    pr = np.r_[p, pg, a, rho, np.asarray(load_position, float), psi_bar]
+    y, g, x, z, T, u, at_limits = _solve_eq59(plant, "twin_trim", pr, guess, limits, a)
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(g))) or np.abs(g).max() > tol:
         res = dict(zip(EQ59_EQUATIONS, g.tolist()))
         finite = {k: v for k, v in res.items() if math.isfinite(v)}
@@ -289,11 +306,7 @@ def _trim_eq59(plant, mb, rho, load_position, psi_bar, guess, tol, limits, a) ->
             "check the masses, lengths and inertias of system.parameters and trim.load_height_ft "
             "(the Newton iteration did not converge)"])
     _check_tensions(T)
-    xdot, _, _ = system.evaluate(plant, x, u, mb, a, rho, z=z)
-    P_heli = system.aero_tables(a)[0]
-    sticks = [_sticks(P_heli, u[4 * i:4 * i + 4], y[2 * i + 1]) for i in range(2)]
-    return TwinTrim(attitudes=y[:4], u=u, x=x, z=z, T=T, residual=float(np.abs(xdot).max()),
-                    residual_equations=float(np.abs(g).max()), sticks=sticks, limits_hit=at_limits)
+    return _solved_trim(plant, mb, a, rho, y, g, x, z, T, u, at_limits)
 
 
 def _check_tensions(T) -> None:
@@ -498,20 +511,10 @@ def trim_on_ground(structure: Structure, mb: dict, rho: float, load_xy=(0.0, 0.0
         geometry.bridle_offsets(geo)
     except ValueError as exc:
         raise ConfigError(f"trim.cable_slack_ft: {slack_ft:g} ft leaves no bridle ({exc})") from None
-    G_fn, out = _equations(plant)
-    solver = ca.rootfinder("twin_trim_ground", "newton", G_fn,
-                           {"abstol": 1e-10, "max_iter": 60, "error_on_fail": False, "show_eval_warnings": False})
     p = mb_params.vector(mb, plant.cables)
     pg = mb_params.vector(geo, plant.cables)
     pr = np.r_[p, pg, a, rho, float(load_xy[0]), float(load_xy[1]), z4, psi_bar]
-    y0 = default_guess() if guess is None else np.asarray(guess, float)
-    with np.errstate(all="ignore"):
-        y = np.array(solver(y0, pr)).ravel()
-        res = np.array(G_fn(y, pr)).ravel()
-        x, z, T = (np.array(v).ravel() for v in out(y, pr))
-    u = y[4:]
-    lo, hi = limits if limits is not None else uh60.control_limits(system.aero_tables(a)[0])
-    at_limits = limit_report(u, lo, hi, margin=1e-9)
+    y, res, x, z, T, u, at_limits = _solve_eq59(plant, "twin_trim_ground", pr, guess, limits, a)
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(res))) or np.abs(res).max() > tol:
         raise TrimError(f"the trim of the load on the ground did not converge: largest residual "
                         f"{np.nanmax(np.abs(res)):.3g} (tolerance {tol:g})", dict(zip(EQ59_EQUATIONS, res.tolist())),
@@ -519,9 +522,4 @@ def trim_on_ground(structure: Structure, mb: dict, rho: float, load_xy=(0.0, 0.0
     if not (T[0] > 0 and T[1] > 0 and T[2] == 0 and T[3] == 0):
         raise TrimError(f"the trim of the load on the ground expected taut c1, c2 and slack c3, c4, got tensions "
                         f"{', '.join(f'{t:.4g}' for t in T)} lb")
-    xdot, _, _ = system.evaluate(plant, x, u, mb, a, rho, z=z)
-    P_heli = system.aero_tables(a)[0]
-    sticks = [_sticks(P_heli, u[4 * i:4 * i + 4], y[2 * i + 1]) for i in range(2)]
-    return TwinTrim(attitudes=y[:4], u=u, x=x, z=z, T=T, residual=float(np.abs(xdot).max()),
-                    residual_equations=float(np.abs(res).max()), sticks=sticks, limits_hit=at_limits,
-                    method="on_ground")
+    return _solved_trim(plant, mb, a, rho, y, res, x, z, T, u, at_limits, method="on_ground")

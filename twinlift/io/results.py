@@ -444,10 +444,6 @@ class CsvWriter:
             sender.join()
             self._sender = None
 
-    def _stop_sender(self) -> None:
-        """End the sender thread after what is queued (its last failure stays in _send_error)."""
-        self.drain()
-
     def _put(self, block: np.ndarray) -> None:
         if not block.shape[0]:
             return
@@ -487,7 +483,7 @@ class CsvWriter:
                 self.fh.close()
             else:
                 status, info = None, "the writer process stopped without a word"
-                self._stop_sender()
+                self.drain()
                 if self._send_error is not None:  # the child stopped: its reason, if it gave one
                     why = self._child_status(self._send_error)
                     self.abort()
@@ -530,7 +526,7 @@ class CsvWriter:
                 if sender is not None:  # its send fails on the dead child's pipe, or it is idle
                     with self._ready:
                         self._queue.clear()
-                    self._stop_sender()
+                    self.drain()
                 try:
                     self._conn.close()
                 except OSError:
